@@ -1,0 +1,23 @@
+"""Distances between mass functions (used for the approximation error of Fig. 3.8)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .mass import MassFunction, same_frame
+
+__all__ = ["euclidean_distance"]
+
+
+def euclidean_distance(m1: MassFunction, m2: MassFunction) -> float:
+    """‖m1 − m2‖₂ over all subsets, i.e. the Euclidean distance of the two 2^n mass vectors.
+
+    Computed on the union of the focal sets, so it never builds a 2^n vector.
+    Chapter 3 reports the error of a sampled mass function against the exact one this way.
+    """
+    same_frame(m1, m2)
+    masks = np.union1d(m1.masks, m2.masks)
+    d = m1._lookup(masks).astype(float) - m2._lookup(masks).astype(float)
+    return math.sqrt(float(d @ d))

@@ -1,0 +1,669 @@
+"""Mass functions and their representations (thesis Sect. 2.1).
+
+A :class:`MassFunction` stores only its focal sets (Eq. 2.5): a sorted array of
+bitmasks (int64 up to 63 elements, Python ints beyond) and a parallel array of masses
+(``float64``, or ``object`` holding ``fractions.Fraction`` for exact arithmetic).
+Converting to or from a dense vector of length 2^n is a single numpy scatter/gather;
+the other representations — b (Eq. 2.10), bel (2.6–2.8), pl (2.12–2.15), q (2.17) and
+the conjunctive weights w (2.46) — come from the fast transforms of
+:mod:`ebf.transforms` for all sets at once, or from their definitions for one set.
+
+Masses are *exact* when every mass given is an ``int`` or a ``Fraction``; one float makes
+the whole function float. Exact inputs give exact outputs throughout Chapter 2.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator, Mapping
+from fractions import Fraction
+from numbers import Rational, Real
+from typing import Any
+
+import numpy as np
+
+from .errors import DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError, TotalConflictError
+from .frame import Frame, SubsetLike, mask_dtype, masks_to_bool, popcount
+from . import transforms as T
+
+__all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame"]
+
+#: a float mass function's masses must sum to 1 within this absolute tolerance
+SUM_TOL = 1e-9
+#: float entries of a dense vector with |v| <= ZERO_TOL count as zero (rounding of the transforms)
+ZERO_TOL = 1e-12
+#: names accepted by ``to_dense`` / ``from_dense``
+REPRESENTATIONS = ("m", "b", "bel", "pl", "q", "w")
+#: the definitional single-set w (Eq. 2.46) enumerates 2^(n-|A|) supersets; refuse beyond this
+_MAX_SUPERSET_BITS = 20
+
+
+def as_frame(frame: Frame | str | Iterable) -> Frame:
+    """``frame`` itself if it is a :class:`Frame`, else ``Frame(frame)``."""
+    return frame if isinstance(frame, Frame) else Frame(frame)
+
+
+def same_frame(*ms: "MassFunction") -> Frame:
+    """The common frame of ``ms``; :class:`FrameMismatchError` if they differ."""
+    for m in ms:
+        if not isinstance(m, MassFunction):
+            raise TypeError(f"expected MassFunction, got {type(m).__name__}")
+    frame = ms[0].frame
+    for m in ms[1:]:
+        if m.frame != frame:
+            raise FrameMismatchError(
+                f"mass functions are defined on different frames, {frame!r} and {m.frame!r}; "
+                "combine them on a common frame (see ebf.vacuous_extension for product frames)"
+            )
+    return frame
+
+
+def _is_exact_number(x: Any) -> bool:
+    return isinstance(x, (int, Fraction, np.integer)) and not isinstance(x, (bool, np.bool_))
+
+
+def _coerce(values: list, exact: bool) -> np.ndarray:
+    if exact:
+        return np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in values] or [], dtype=object)
+    return np.array([float(v) for v in values], dtype=np.float64)
+
+
+def _check_values(values: np.ndarray, exact: bool, where: str = "") -> None:
+    if not exact:
+        bad = ~np.isfinite(values)
+        if bad.any():
+            raise MassError(f"mass {values[bad][0]!r}{where} is not a finite number; masses must be finite and in [0, 1]")
+    neg = values < 0
+    if np.any(neg):
+        raise MassError(f"mass {values[neg][0]}{where} is negative; masses must be >= 0")
+
+
+def _sum(values: np.ndarray, exact: bool):
+    if exact:
+        total = Fraction(0)
+        for v in values:  # Fractions: exact accumulation
+            total += v
+        return total
+    return float(math.fsum(values.tolist())) if values.size < 4096 else float(np.sum(values))
+
+
+def aggregate(masks: np.ndarray, values: np.ndarray, n: int, exact: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Sum ``values`` over equal ``masks``: sorted unique masks and their totals (no zero removal)."""
+    masks = np.asarray(masks)
+    if masks.size == 0:
+        return masks.astype(mask_dtype(n)), values
+    order = np.argsort(masks, kind="stable")
+    sm, sv = masks[order], values[order]
+    starts = np.flatnonzero(np.concatenate(([True], sm[1:] != sm[:-1])))
+    return sm[starts], np.add.reduceat(sv, starts)
+
+
+class MassFunction(Mapping):
+    """A mass function m : 2^Θ → [0, 1] with Σ m(A) = 1 (Eq. 2.2).
+
+    Parameters
+    ----------
+    frame : Frame or str or iterable of labels
+        The frame of discernment Θ.
+    masses : mapping subset -> mass
+        Subsets in any form accepted by :meth:`Frame.mask` (``"ab"``, ``{"a", "b"}``,
+        ``0b011``); masses are floats, or ints/Fractions for an exact mass function.
+        Zero masses are allowed and dropped; ∅ may receive mass (unnormalized, TBM).
+    normalize : bool, default False
+        If True, the masses are first divided by their total and any mass on ∅ is
+        removed as in Eq. (2.4), so the result is normalized; use this to build a
+        mass function from counts or un-normalized weights. If False the masses
+        must sum to 1 (exactly for exact masses, within ``SUM_TOL`` = 1e-9 for floats).
+
+    Examples
+    --------
+    >>> F = Frame("abc")
+    >>> m = MassFunction(F, {"a": 0.5, "ab": 0.3, "abc": 0.2})
+    >>> m["ab"], m.bel("ab"), m.pl("b"), m.q("a")
+    (0.3, 0.8, 0.5, 1.0)
+    """
+
+    __slots__ = ("_frame", "_masks", "_values", "_exact")
+
+    def __init__(self, frame: Frame | str | Iterable, masses: Mapping[SubsetLike, Any] | None = None, *, normalize: bool = False):
+        frame = as_frame(frame)
+        masses = {} if masses is None else masses
+        if not isinstance(masses, Mapping):
+            raise MassError(f"masses must be a mapping subset -> mass, got {type(masses).__name__}")
+        keys, vals, seen = [], [], {}
+        for key, val in masses.items():
+            mask = frame.mask(key)
+            if mask in seen:
+                raise SubsetError(
+                    f"subset {frame.format(mask)} is given twice (as {seen[mask]!r} and {key!r}); give each subset once"
+                )
+            seen[mask] = key
+            if isinstance(val, (bool, np.bool_)) or not isinstance(val, (Real, np.number)):
+                raise MassError(f"mass of {frame.format(mask)} is {val!r}; masses must be real numbers")
+            keys.append(mask)
+            vals.append(val)
+        exact = bool(vals) and all(_is_exact_number(v) for v in vals)
+        values = _coerce(vals, exact)
+        _check_values(values, exact)
+        masks = np.array(keys, dtype=mask_dtype(frame.n))
+        self._set(frame, masks, values, exact, normalize=normalize, check_sum=True)
+
+    # -- construction ----------------------------------------------------
+    def _set(self, frame: Frame, masks: np.ndarray, values: np.ndarray, exact: bool, *, normalize: bool, check_sum: bool) -> None:
+        if masks.size:
+            masks, values = aggregate(masks, values, frame.n, exact)
+            keep = values != 0
+            masks, values = masks[keep], values[keep]
+        if normalize:
+            total = _sum(values, exact)
+            empty = values[masks == 0] if masks.size else values[:0]
+            nonempty_total = total - (empty[0] if empty.size else 0)
+            if nonempty_total <= 0 or (not exact and nonempty_total <= SUM_TOL):
+                raise TotalConflictError(
+                    "cannot normalize: all mass is on the empty set (or there is none); "
+                    "the evidence is flatly contradictory — keep it unnormalized"
+                )
+            keep = masks != 0
+            masks, values = masks[keep], values[keep] / nonempty_total
+        elif check_sum:
+            total = _sum(values, exact)
+            if (exact and total != 1) or (not exact and abs(total - 1.0) > SUM_TOL):
+                raise MassError(
+                    f"masses sum to {total}, expected 1"
+                    + ("" if exact else f" (within {SUM_TOL:g})")
+                    + "; pass normalize=True to divide by the total"
+                )
+        self._frame, self._masks, self._values, self._exact = frame, masks, values, exact
+
+    @classmethod
+    def _from_arrays(cls, frame: Frame, masks: np.ndarray, values: np.ndarray, exact: bool, *, normalize: bool = False,
+                     check_sum: bool = False) -> "MassFunction":
+        """Trusted constructor for internal use: arrays may contain duplicates and zeros."""
+        self = object.__new__(cls)
+        masks = np.asarray(masks)
+        if masks.dtype != mask_dtype(frame.n):
+            masks = masks.astype(mask_dtype(frame.n))
+        self._set(frame, masks, np.asarray(values), exact, normalize=normalize, check_sum=check_sum)
+        return self
+
+    @classmethod
+    def from_arrays(cls, frame: Frame | str | Iterable, masks, masses, *, normalize: bool = False) -> "MassFunction":
+        """Build from parallel arrays of masks and masses (duplicates are summed), validated.
+
+        The fast path for many focal sets: no Python loop over them for float masses.
+        """
+        frame = as_frame(frame)
+        masks = np.asarray(masks)
+        if masks.dtype == object:
+            masks = np.array([frame.mask(int(x)) for x in masks], dtype=mask_dtype(frame.n))
+        elif masks.size:
+            if not np.issubdtype(masks.dtype, np.integer):
+                raise SubsetError(f"masks must be integers, got dtype {masks.dtype}")
+            if masks.min() < 0 or (frame.n < 63 and masks.max() > frame.full):
+                raise SubsetError(f"masks must lie in [0, 2**{frame.n}); got values from {masks.min()} to {masks.max()}")
+        masses = np.asarray(masses)
+        if masks.shape != masses.shape or masks.ndim != 1:
+            raise MassError(f"masks and masses must be 1-d arrays of equal length, got shapes {masks.shape} and {masses.shape}")
+        exact = masses.dtype == object and all(_is_exact_number(v) for v in masses)
+        values = _coerce(list(masses), True) if exact else masses.astype(np.float64)
+        _check_values(values, exact)
+        self = object.__new__(cls)
+        self._set(frame, masks.astype(mask_dtype(frame.n)), values, exact, normalize=normalize, check_sum=True)
+        return self
+
+    @classmethod
+    def from_dense(cls, frame: Frame | str | Iterable, vector, representation: str = "m", *, normalize: bool = False,
+                   atol: float = ZERO_TOL) -> "MassFunction":
+        """Build a mass function from a dense vector of length 2^n indexed by mask.
+
+        ``representation`` names what the vector holds: ``"m"``, ``"b"`` (Eq. 2.10, inverted by
+        the subset Möbius transform 2.11), ``"bel"`` (2.6; m(∅) = 1 − bel(Θ)), ``"pl"``
+        (2.12–2.14; b(Ā) = 1 − pl(A)), ``"q"`` (2.17, inverted by 2.18) or ``"w"``
+        (conjunctive weights, Eq. 2.45–2.46; the entry of Θ is ignored). Float entries with
+        |v| <= ``atol`` are treated as rounding noise and dropped; clearly negative ones raise.
+        """
+        frame = as_frame(frame)
+        vec = np.asarray(vector)
+        exact = vec.dtype == object
+        if exact:
+            vec = np.array([Fraction(v) for v in vec], dtype=object)
+        else:
+            vec = vec.astype(np.float64)
+        if vec.shape != (1 << frame.n,):
+            raise MassError(f"a dense vector on a frame of {frame.n} elements has length 2^{frame.n} = {1 << frame.n}, got shape {vec.shape}")
+        T.check_dense_size(frame.n, exact)
+        if not exact and not np.all(np.isfinite(vec)):
+            raise MassError(f"the {representation} vector contains NaN or inf; every entry must be finite")
+        m = _dense_to_m(vec, frame.n, representation, exact)
+        idx = np.flatnonzero(m) if exact else np.flatnonzero(np.abs(m) > atol)
+        values = m[idx]
+        _check_values(values, exact, where=f" (from the {representation} vector)")
+        return cls._from_arrays(frame, idx.astype(mask_dtype(frame.n)), values, exact, normalize=normalize, check_sum=not normalize)
+
+    # -- the classes of Sect. 2.1.5 ---------------------------------------
+    @classmethod
+    def vacuous(cls, frame: Frame | str | Iterable, exact: bool = True) -> "MassFunction":
+        """The vacuous mass function m(Θ) = 1, total ignorance (Eq. 2.20)."""
+        frame = as_frame(frame)
+        return cls(frame, {frame.full: Fraction(1) if exact else 1.0})
+
+    @classmethod
+    def categorical(cls, frame: Frame | str | Iterable, subset: SubsetLike, exact: bool = True) -> "MassFunction":
+        """The categorical mass function m(A) = 1 (Eq. 2.19); A must not be ∅."""
+        frame = as_frame(frame)
+        mask = frame.mask(subset)
+        if mask == 0:
+            raise SubsetError("a categorical mass function needs a non-empty focal set; m(∅) = 1 is total conflict")
+        return cls(frame, {mask: Fraction(1) if exact else 1.0})
+
+    @classmethod
+    def simple(cls, frame: Frame | str | Iterable, subset: SubsetLike, w) -> "MassFunction":
+        """The simple mass function A^w: m(A) = 1 − w, m(Θ) = w, A ⊂ Θ, 0 ≤ w ≤ 1 (Eq. 2.21–2.22)."""
+        frame = as_frame(frame)
+        mask = frame.mask(subset)
+        if mask == frame.full:
+            raise SubsetError("a simple mass function's focal set must be a strict subset of Θ")
+        if not 0 <= w <= 1:
+            raise MassError(f"the weight of a simple mass function must lie in [0, 1], got {w}")
+        return cls(frame, {mask: 1 - w, frame.full: w})
+
+    @classmethod
+    def bayesian(cls, frame: Frame | str | Iterable, probabilities, *, normalize: bool = False) -> "MassFunction":
+        """A Bayesian mass function (a probability function) from label -> probability (Eq. 2.27–2.29).
+
+        ``probabilities`` is a mapping label -> p or a sequence of p in frame order.
+        """
+        frame = as_frame(frame)
+        if isinstance(probabilities, Mapping):
+            masses = {1 << frame.index(lab): p for lab, p in probabilities.items()}
+        else:
+            ps = list(probabilities)
+            if len(ps) != frame.n:
+                raise MassError(f"expected {frame.n} probabilities in frame order, got {len(ps)}")
+            masses = {1 << i: p for i, p in enumerate(ps)}
+        return cls(frame, masses, normalize=normalize)
+
+    @classmethod
+    def consonant(cls, frame: Frame | str | Iterable, masses: Mapping[SubsetLike, Any], *, normalize: bool = False) -> "MassFunction":
+        """A consonant mass function: focal sets nested A₀ ⊂ A₁ ⊂ … (Eq. 2.24); checked."""
+        m = cls(frame, masses, normalize=normalize)
+        if not m.is_consonant:
+            raise MassError("the focal sets are not nested (A0 ⊂ A1 ⊂ ...); a consonant mass function needs nested focal sets")
+        return m
+
+    @classmethod
+    def from_possibility(cls, frame: Frame | str | Iterable, possibility) -> "MassFunction":
+        """The consonant mass function whose singleton plausibilities are π(x) (Eq. 2.24–2.26).
+
+        With the distinct values π₁ > π₂ > … > π_k of π, the focal sets are the level sets
+        A_j = {x : π(x) ≥ π_j} with m(A_j) = π_j − π_{j+1} (π_{k+1} = 0); if max π < 1 the rest,
+        1 − max π, goes to ∅ (unnormalized). ``possibility``: mapping label -> π(x) or a
+        sequence in frame order.
+        """
+        frame = as_frame(frame)
+        if isinstance(possibility, Mapping):
+            pi = [0] * frame.n
+            for lab, p in possibility.items():
+                pi[frame.index(lab)] = p
+        else:
+            pi = list(possibility)
+            if len(pi) != frame.n:
+                raise MassError(f"expected {frame.n} possibility degrees in frame order, got {len(pi)}")
+        exact = all(_is_exact_number(p) for p in pi)
+        arr = _coerce(pi, exact)
+        _check_values(arr, exact, " (possibility degree)")
+        if np.any(arr > 1):
+            raise MassError("possibility degrees must lie in [0, 1]")
+        levels = sorted(set(arr.tolist()), reverse=True)
+        masses: dict[int, Any] = {}
+        for j, level in enumerate(levels):
+            if level == 0:
+                continue
+            nxt = levels[j + 1] if j + 1 < len(levels) else 0
+            mask = int(sum(1 << i for i in range(frame.n) if arr[i] >= level))
+            masses[mask] = level - nxt
+        top = levels[0] if levels else 0
+        if top < 1:
+            masses[0] = 1 - top
+        return cls(frame, masses)
+
+    # -- mapping protocol --------------------------------------------------
+    @property
+    def frame(self) -> Frame:
+        """The frame of discernment Θ."""
+        return self._frame
+
+    @property
+    def exact(self) -> bool:
+        """True if the masses are Fractions (exact arithmetic)."""
+        return self._exact
+
+    @property
+    def masks(self) -> np.ndarray:
+        """Focal sets as a sorted array of bitmasks (read-only view)."""
+        v = self._masks.view()
+        v.flags.writeable = False
+        return v
+
+    @property
+    def masses(self) -> np.ndarray:
+        """Masses parallel to :attr:`masks` (read-only view)."""
+        v = self._values.view()
+        v.flags.writeable = False
+        return v
+
+    def _zero(self):
+        return Fraction(0) if self._exact else 0.0
+
+    def _scalar(self, x):
+        if self._exact:
+            return Fraction(x)
+        return float(x)
+
+    def __getitem__(self, subset: SubsetLike):
+        """m(A), the mass of A (0 if A is not focal)."""
+        mask = self._frame.mask(subset)
+        i = int(np.searchsorted(self._masks, mask)) if self._masks.size else 0
+        if i < self._masks.size and int(self._masks[i]) == mask:
+            return self._scalar(self._values[i])
+        return self._zero()
+
+    def __iter__(self) -> Iterator[frozenset]:
+        return iter(self.focal_sets())
+
+    def __len__(self) -> int:
+        return int(self._masks.size)
+
+    def __contains__(self, subset: object) -> bool:
+        try:
+            mask = self._frame.mask(subset)  # type: ignore[arg-type]
+        except SubsetError:
+            return False
+        i = int(np.searchsorted(self._masks, mask)) if self._masks.size else 0
+        return i < self._masks.size and int(self._masks[i]) == mask
+
+    def focal_sets(self) -> list[frozenset]:
+        """The focal sets F_m = {A : m(A) > 0} (Eq. 2.5) as frozensets of labels, sorted by mask."""
+        return [self._frame.subset(int(x)) for x in self._masks]
+
+    def items(self):  # type: ignore[override]
+        """(focal set as frozenset, mass) pairs."""
+        return [(self._frame.subset(int(x)), self._scalar(v)) for x, v in zip(self._masks, self._values)]
+
+    def to_dict(self) -> dict[int, Any]:
+        """{mask: mass} for the focal sets."""
+        return {int(x): self._scalar(v) for x, v in zip(self._masks, self._values)}
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, MassFunction):
+            return NotImplemented
+        return (self._frame == other._frame and self._masks.size == other._masks.size
+                and bool(np.all(self._masks == other._masks)) and bool(np.all(self._values == other._values)))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def isclose(self, other: "MassFunction", atol: float = 1e-12) -> bool:
+        """True if both are on the same frame and every mass differs by at most ``atol``."""
+        same_frame(self, other)
+        masks = np.union1d(self._masks, other._masks)
+        return bool(np.all(np.abs(self._lookup(masks).astype(float) - other._lookup(masks).astype(float)) <= atol))
+
+    def _lookup(self, masks: np.ndarray) -> np.ndarray:
+        """Masses of an array of masks (0 where not focal), vectorised."""
+        masks = np.asarray(masks)
+        out = np.full(masks.shape, self._zero(), dtype=self._values.dtype)
+        if self._masks.size and masks.size:
+            i = np.searchsorted(self._masks, masks)
+            i = np.minimum(i, self._masks.size - 1)
+            hit = self._masks[i] == masks
+            out[hit] = self._values[i[hit]]
+        return out
+
+    def __repr__(self) -> str:
+        body = ", ".join(f"{self._frame.format(int(x))}: {v}" for x, v in zip(self._masks[:20], self._values[:20]))
+        if self._masks.size > 20:
+            body += f", ... ({self._masks.size} focal sets)"
+        return f"MassFunction({self._frame!r}, {{{body}}})"
+
+    def __str__(self) -> str:
+        return self.__repr__()
+
+    # -- conversions ----------------------------------------------------------
+    def to_float(self) -> "MassFunction":
+        """The same mass function with float masses."""
+        if not self._exact:
+            return self
+        return MassFunction._from_arrays(self._frame, self._masks.copy(), self._values.astype(np.float64), False)
+
+    def to_exact(self, max_denominator: int | None = None) -> "MassFunction":
+        """The same mass function with Fraction masses (each float converted exactly, or
+        to the nearest fraction with denominator <= ``max_denominator``); sums are re-checked."""
+        if self._exact:
+            return self
+        vals = [Fraction(float(v)) for v in self._values]
+        if max_denominator is not None:
+            vals = [v.limit_denominator(max_denominator) for v in vals]
+        values = np.array(vals, dtype=object)
+        total = _sum(values, True)
+        return MassFunction._from_arrays(self._frame, self._masks.copy(), values / total, True)
+
+    def to_dense(self, representation: str = "m") -> np.ndarray:
+        """The whole function as a dense vector of length 2^n indexed by mask.
+
+        ``representation``: ``"m"``; ``"b"`` (Eq. 2.10); ``"bel"`` (Eq. 2.6–2.7);
+        ``"pl"`` (Eq. 2.12–2.15, computed as b(Θ) − b(Ā)); ``"q"`` (Eq. 2.17); ``"w"``, the
+        conjunctive weights of Eq. (2.46) (entry Θ set to 1 by convention; needs m(Θ) > 0).
+        All from O(n·2^n) butterfly transforms; exact (object) arrays for exact masses.
+        """
+        n = self._frame.n
+        v = T.dense_zeros(n, self._exact)
+        if self._masks.size:
+            v[self._masks.astype(np.int64)] = self._values
+        return _m_to_dense(v, n, representation, self._exact)
+
+    # -- representations for one set, by their definitions ----------------------
+    def _subset_of(self, mask: int) -> np.ndarray:
+        return (self._masks & ~np.int64(mask) if self._masks.dtype != object else np.array([int(x) & ~mask for x in self._masks], dtype=object)) == 0
+
+    def _sum_where(self, cond: np.ndarray):
+        return self._scalar(_sum(self._values[cond], self._exact))
+
+    def b(self, subset: SubsetLike):
+        """Implicability b(A) = Σ_{B ⊆ A} m(B), ∅ included (Eq. 2.10)."""
+        mask = self._frame.mask(subset)
+        return self._sum_where(_bits_subset(self._masks, mask))
+
+    def bel(self, subset: SubsetLike):
+        """Belief bel(A) = Σ_{∅ ≠ B ⊆ A} m(B) (Eq. 2.6–2.7)."""
+        mask = self._frame.mask(subset)
+        return self._sum_where(_bits_subset(self._masks, mask) & (self._masks != 0))
+
+    def pl(self, subset: SubsetLike):
+        """Plausibility pl(A) = Σ_{B ∩ A ≠ ∅} m(B) (Eq. 2.14–2.15)."""
+        mask = self._frame.mask(subset)
+        return self._sum_where(_bits_intersect(self._masks, mask))
+
+    def q(self, subset: SubsetLike):
+        """Commonality q(A) = Σ_{B ⊇ A} m(B) (Eq. 2.17)."""
+        mask = self._frame.mask(subset)
+        return self._sum_where(_bits_superset(self._masks, mask))
+
+    def w(self, subset: SubsetLike):
+        """Conjunctive weight w(A) = Π_{B ⊇ A} q(B)^{(−1)^{|B|−|A|+1}} for A ≠ Θ (Eq. 2.46).
+
+        Enumerates the 2^{n−|A|} supersets of A; needs a non-dogmatic m (m(Θ) > 0).
+        """
+        mask = self._frame.mask(subset)
+        n = self._frame.n
+        if mask == self._frame.full:
+            raise SubsetError("the conjunctive weight w(A) is defined for A ≠ Θ only (Eq. 2.46)")
+        self._require_nondogmatic("conjunctive weights")
+        free = n - mask.bit_count()
+        if free > _MAX_SUPERSET_BITS:
+            raise FrameTooLargeError(f"w(A) by its definition needs all 2^{free} supersets of A; use a smaller frame")
+        comp = self._frame.full ^ mask
+        bits = [1 << i for i in range(n) if comp >> i & 1]
+        result = Fraction(1) if self._exact else 1.0
+        for s in range(1 << free):
+            extra = 0
+            for j, bit in enumerate(bits):
+                if s >> j & 1:
+                    extra |= bit
+            qB = self.q(mask | extra)
+            result = result * qB if (bin(s).count("1") + 1) % 2 == 0 else result / qB
+        return result
+
+    def pl_by_bel(self, subset: SubsetLike):
+        """pl(A) = bel(Θ) − bel(Ā) (Eq. 2.12); equals :meth:`pl` (tested)."""
+        mask = self._frame.mask(subset)
+        return self.bel(self._frame.full) - self.bel(self._frame.full ^ mask)
+
+    # -- normalization and classes -----------------------------------------------
+    @property
+    def conflict_mass(self):
+        """m(∅), the mass of the empty set."""
+        return self[0]
+
+    @property
+    def is_normalized(self) -> bool:
+        """m(∅) = 0 (Eq. 2.3)."""
+        return not (self._masks.size and int(self._masks[0]) == 0)
+
+    def normalize(self) -> "MassFunction":
+        """m'(A) = m(A) / (1 − m(∅)) for A ≠ ∅, m'(∅) = 0 (Eq. 2.4).
+
+        Raises :class:`TotalConflictError` if m(∅) = 1.
+        """
+        return MassFunction._from_arrays(self._frame, self._masks.copy(), self._values.copy(), self._exact, normalize=True)
+
+    @property
+    def is_categorical(self) -> bool:
+        """Normalized with exactly one focal set (Eq. 2.19)."""
+        return self.is_normalized and len(self) == 1
+
+    @property
+    def is_vacuous(self) -> bool:
+        """m(Θ) = 1 (Eq. 2.20)."""
+        return len(self) == 1 and int(self._masks[0]) == self._frame.full
+
+    @property
+    def is_simple(self) -> bool:
+        """At most two focal sets, Θ and one strict subset (Eq. 2.21–2.22)."""
+        others = [int(x) for x in self._masks if int(x) != self._frame.full]
+        return len(others) <= 1
+
+    @property
+    def is_dogmatic(self) -> bool:
+        """Θ is not a focal set, m(Θ) = 0 (Eq. 2.23)."""
+        return not (self._masks.size and int(self._masks[-1]) == self._frame.full)
+
+    @property
+    def is_consonant(self) -> bool:
+        """The focal sets are nested, A₀ ⊂ A₁ ⊂ … (Eq. 2.24)."""
+        if self._masks.size <= 1:
+            return True
+        order = np.argsort(popcount(self._masks), kind="stable")
+        ms = self._masks[order]
+        inner, outer = ms[:-1], ms[1:]
+        if ms.dtype == object:
+            return all(int(a) & ~int(b) == 0 and a != b for a, b in zip(inner, outer))
+        return bool(np.all((inner & ~outer) == 0) and np.all(inner != outer))
+
+    @property
+    def is_bayesian(self) -> bool:
+        """Normalized with singleton focal sets only (Eq. 2.27–2.29)."""
+        return self.is_normalized and bool(np.all(popcount(self._masks) == 1))
+
+    def _require_nondogmatic(self, what: str) -> None:
+        if self.is_dogmatic:
+            raise DogmaticError(
+                f"{what} need a non-dogmatic mass function (m(Θ) > 0), but m(Θ) = 0; "
+                "discount it first, e.g. ebf.discount(m, 0.01)"
+            )
+
+
+# -- bit tests vectorised over focal sets -------------------------------------------
+
+def _bits_subset(masks: np.ndarray, mask: int) -> np.ndarray:
+    """masks ⊆ mask."""
+    if masks.dtype == object:
+        return np.array([int(x) & ~mask == 0 for x in masks], dtype=bool)
+    return (masks & ~np.int64(mask)) == 0
+
+
+def _bits_superset(masks: np.ndarray, mask: int) -> np.ndarray:
+    """masks ⊇ mask."""
+    if masks.dtype == object:
+        return np.array([int(x) & mask == mask for x in masks], dtype=bool)
+    return (masks & np.int64(mask)) == mask
+
+
+def _bits_intersect(masks: np.ndarray, mask: int) -> np.ndarray:
+    """masks ∩ mask ≠ ∅."""
+    if masks.dtype == object:
+        return np.array([int(x) & mask != 0 for x in masks], dtype=bool)
+    return (masks & np.int64(mask)) != 0
+
+
+# -- dense representation conversions --------------------------------------------------
+
+def _check_representation(name: str) -> None:
+    if name not in REPRESENTATIONS:
+        raise MassError(f"unknown representation {name!r}; choose one of {', '.join(REPRESENTATIONS)}")
+
+
+def _m_to_dense(m: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:
+    _check_representation(representation)
+    if representation == "m":
+        return m
+    if representation == "q":
+        return T.superset_zeta(m)
+    if representation == "w":
+        return dense_weights(T.superset_zeta(m))
+    b = T.subset_zeta(m)
+    if representation == "b":
+        return b
+    if representation == "bel":
+        return b - m[0]
+    pl = b[-1] - b[T.complement_index(n)]
+    return pl
+
+
+def dense_weights(q: np.ndarray) -> np.ndarray:
+    """Conjunctive weights w (Eq. 2.46) from a dense commonality vector; w[Θ] := 1."""
+    if q[-1] == 0:
+        raise DogmaticError(
+            "conjunctive weights need a non-dogmatic mass function (m(Θ) = q(Θ) > 0); "
+            "discount it first, e.g. ebf.discount(m, 0.01)"
+        )
+    w = 1 / T.superset_mobius_mul(q)
+    w[-1] = Fraction(1) if q.dtype == object else 1.0
+    return w
+
+
+def weights_to_commonalities(w: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`dense_weights`: q(B) = Π_{A ⊂ Θ} w(A) / Π_{A ⊇ B, A ≠ Θ} w(A) (Eq. 2.45)."""
+    w = w.copy()
+    w[-1] = Fraction(1) if w.dtype == object else 1.0
+    if np.any(w == 0) if w.dtype != object else any(x == 0 for x in w):
+        raise MassError("conjunctive weights must be positive (Eq. 2.46 has w(A) ∈ (0, ∞))")
+    z = T.superset_zeta_mul(w)
+    return z[0] / z
+
+
+def _dense_to_m(v: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:
+    _check_representation(representation)
+    one = Fraction(1) if exact else 1.0
+    if representation == "m":
+        return v
+    if representation == "q":
+        return T.superset_mobius(v)
+    if representation == "w":
+        return T.superset_mobius(weights_to_commonalities(v))
+    if representation == "b":
+        return T.subset_mobius(v)
+    if representation == "bel":
+        return T.subset_mobius(v + (one - v[-1]))  # b = bel + m(∅), m(∅) = 1 − bel(Θ)
+    # pl: b(Ā) = b(Θ) − pl(A) with b(Θ) = 1
+    b = one - v[T.complement_index(n)]
+    return T.subset_mobius(b)

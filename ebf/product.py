@@ -1,0 +1,129 @@
+"""Product frames, vacuous extension and marginalization (thesis Sect. 2.3, Eq. 2.48–2.53).
+
+A product frame Θ₁ × … × Θ_k is a :class:`Frame` whose labels are tuples (x₁, …, x_k)
+in row-major order: the element with coordinates (i₁, …, i_k) is bit
+i₁·(n₂⋯n_k) + … + i_k. A subset of the product frame is an arbitrary relation, so
+marginalization projects each focal set onto the kept coordinates and vacuous extension
+takes the cylinder A × Θ_rest. Both are vectorised over focal sets through the boolean
+(K, n₁, …, n_k) view of the masks.
+"""
+
+from __future__ import annotations
+
+from itertools import product as _iproduct
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from .errors import FrameError, FrameMismatchError, SubsetError
+from .frame import Frame, SubsetLike, bool_to_masks, masks_to_bool
+from .mass import MassFunction, as_frame
+
+__all__ = ["ProductFrame", "product_frame", "vacuous_extension", "marginalize", "cylinder", "rectangle"]
+
+
+class ProductFrame(Frame):
+    """The product Θ₁ × … × Θ_k of frames; labels are tuples, row-major bit order."""
+
+    __slots__ = ("factors",)
+
+    def __init__(self, *factors: Frame | str | Iterable):
+        if len(factors) < 2:
+            raise FrameError("a product frame needs at least two factor frames")
+        fs = tuple(as_frame(f) for f in factors)
+        super().__init__(list(_iproduct(*(f.labels for f in fs))))
+        self.factors = fs
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Sizes (n₁, …, n_k) of the factors."""
+        return tuple(f.n for f in self.factors)
+
+    def __repr__(self) -> str:
+        return "ProductFrame(" + ", ".join(repr(f) for f in self.factors) + ")"
+
+    def _axes(self, axes: int | Sequence[int]) -> tuple[int, ...]:
+        ax = (axes,) if isinstance(axes, (int, np.integer)) else tuple(axes)
+        if not ax or any(not 0 <= a < len(self.factors) for a in ax) or len(set(ax)) != len(ax):
+            raise FrameError(f"axes {axes!r} must be distinct factor indices in 0..{len(self.factors) - 1}")
+        return tuple(sorted(int(a) for a in ax))
+
+    def sub_frame(self, axes: int | Sequence[int]) -> Frame:
+        """The frame of the factors ``axes`` (a factor itself, or a smaller product)."""
+        ax = self._axes(axes)
+        if len(ax) == 1:
+            return self.factors[ax[0]]
+        return ProductFrame(*(self.factors[a] for a in ax))
+
+
+def product_frame(*factors: Frame | str | Iterable) -> ProductFrame:
+    """Θ₁ × Θ₂ × … as a :class:`ProductFrame`."""
+    return ProductFrame(*factors)
+
+
+def _as_product(frame: Frame) -> ProductFrame:
+    if not isinstance(frame, ProductFrame):
+        raise FrameMismatchError(f"{frame!r} is not a product frame; build one with ebf.product_frame(F1, F2)")
+    return frame
+
+
+def marginalize(m: MassFunction, axes: int | Sequence[int]) -> MassFunction:
+    """Marginal m^{↓Θ_axes}(A) = Σ_{B: proj(B) = A} m(B) (Eq. 2.50–2.51).
+
+    Each focal set of the joint mass function is projected onto the factors ``axes``
+    (an element of the projection is kept if some joint element above it is in the set).
+    """
+    P = _as_product(m.frame)
+    ax = P._axes(axes)
+    target = P.sub_frame(ax)
+    B = masks_to_bool(m.masks, P.n).reshape((len(m),) + P.shape)
+    drop = tuple(i + 1 for i in range(len(P.factors)) if i not in ax)
+    proj = B.any(axis=drop) if drop else B
+    masks = bool_to_masks(proj.reshape(len(m), -1))
+    return MassFunction._from_arrays(target, masks, m.masses.copy(), m.exact)
+
+
+def vacuous_extension(m: MassFunction, frame: ProductFrame, axes: int | Sequence[int]) -> MassFunction:
+    """Vacuous extension m^{↑Θ₁×Θ₂}(A × Θ₂) = m(A) (Eq. 2.48–2.49) onto the product ``frame``.
+
+    ``axes`` names the factor(s) of ``frame`` on which ``m`` is defined; ``m.frame`` must equal
+    that factor (or the product of those factors). Marginalizing back gives m, and the
+    marginal on the added factors is vacuous (Eq. 2.52–2.53).
+    """
+    P = _as_product(frame)
+    ax = P._axes(axes)
+    sub = P.sub_frame(ax)
+    if m.frame != sub:
+        raise FrameMismatchError(f"m is defined on {m.frame!r}, but factor(s) {ax} of the product frame are {sub!r}")
+    sub_shape = tuple(P.shape[a] for a in ax)
+    B = masks_to_bool(m.masks, m.frame.n).reshape((len(m),) + sub_shape)
+    # insert singleton axes for the added factors, then broadcast to the full shape
+    full_shape = (len(m),) + P.shape
+    view_shape = (len(m),) + tuple(P.shape[i] if i in ax else 1 for i in range(len(P.factors)))
+    ext = np.broadcast_to(B.reshape(view_shape), full_shape)
+    masks = bool_to_masks(ext.reshape(len(m), -1))
+    return MassFunction._from_arrays(P, masks, m.masses.copy(), m.exact)
+
+
+def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
+    """Mask of the cylinder {x : x_axis ∈ A} (A extended by all other factors)."""
+    P = _as_product(frame)
+    (a,) = P._axes(axis)
+    factor = P.factors[a]
+    sel = masks_to_bool([factor.mask(subset)], factor.n)[0]
+    shape = tuple(P.shape[i] if i == a else 1 for i in range(len(P.factors)))
+    grid = np.broadcast_to(sel.reshape(shape), P.shape)
+    return int(bool_to_masks(grid.reshape(1, -1))[0])
+
+
+def rectangle(frame: ProductFrame, subsets: Sequence[SubsetLike]) -> int:
+    """Mask of A₁ × A₂ × … (one subset per factor); "A, B" in the thesis' notation."""
+    P = _as_product(frame)
+    if len(subsets) != len(P.factors):
+        raise SubsetError(f"a rectangle needs one subset per factor ({len(P.factors)}), got {len(subsets)}")
+    grid = np.ones(P.shape, dtype=bool)
+    for i, (f, s) in enumerate(zip(P.factors, subsets)):
+        sel = masks_to_bool([f.mask(s)], f.n)[0]
+        shape = tuple(f.n if j == i else 1 for j in range(len(P.factors)))
+        grid = grid & sel.reshape(shape)
+    return int(bool_to_masks(grid.reshape(1, -1))[0])

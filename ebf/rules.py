@@ -1,0 +1,380 @@
+"""Combination rules (thesis Sect. 2.2, Eq. 2.30–2.47).
+
+Each rule has a *definitional* form that follows its equation over pairs of focal sets
+(``*_by_masses``) and, where the thesis gives one, a *product* form over a dense
+representation (``*_by_commonalities``, ``*_by_implicabilities``, ``*_by_weights``).
+The public functions (:func:`conjunctive`, :func:`dempster`, :func:`disjunctive`, ...)
+pick the cheaper form for the inputs at hand; the tests check every form against the
+others, on floats and on exact Fractions.
+
+All rules take two or more mass functions on the same frame. Conjunctive, Dempster,
+disjunctive and cautious combination are associative, so the n-ary call equals folding
+pairwise. Yager's and Dubois–Prade's rules are not associative; their n-ary forms
+apply the rule once to all sources (conflict of the joint intersection goes to Θ,
+respectively to the union of the focal sets involved).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .errors import MassError, TotalConflictError
+from .frame import mask_dtype, popcount
+from .mass import MassFunction, aggregate, same_frame, dense_weights, weights_to_commonalities
+from . import transforms as T
+
+__all__ = [
+    "conjunctive", "conjunctive_by_masses", "conjunctive_by_commonalities",
+    "dempster", "dempster_by_masses", "dempster_by_commonalities",
+    "disjunctive", "disjunctive_by_masses", "disjunctive_by_implicabilities",
+    "yager", "dubois_prade", "cautious", "cautious_by_weights", "cautious_by_simple_functions",
+    "conflict", "conflict_mass", "combine",
+]
+
+
+# -- shared machinery -----------------------------------------------------------------
+
+def _common(ms: tuple[MassFunction, ...]) -> tuple[tuple[MassFunction, ...], bool]:
+    """Check the frames; convert everything to float unless every input is exact."""
+    if len(ms) < 2:
+        raise TypeError("a combination rule needs at least two mass functions")
+    same_frame(*ms)
+    exact = all(m.exact for m in ms)
+    return (ms if exact else tuple(m.to_float() for m in ms)), exact
+
+
+def _pairwise(masks1, vals1, masks2, vals2, op, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """All pairs of focal sets: combined masks ``op(B, C)`` and products m1(B)·m2(C), aggregated."""
+    if masks1.dtype == object or masks2.dtype == object:
+        pyop = {np.bitwise_and: lambda x, y: x & y, np.bitwise_or: lambda x, y: x | y}[op]
+        masks = np.array([pyop(int(x), int(y)) for x in masks1 for y in masks2], dtype=object)
+    else:
+        masks = op.outer(masks1, masks2).ravel()
+    values = np.multiply.outer(vals1, vals2).ravel()
+    return aggregate(masks, values, n, vals1.dtype == object)
+
+
+def _fold_pairwise(ms: tuple[MassFunction, ...], op) -> tuple[np.ndarray, np.ndarray]:
+    n = ms[0].frame.n
+    masks, vals = ms[0].masks, ms[0].masses
+    for m in ms[1:]:
+        masks, vals = _pairwise(masks, vals, m.masks, m.masses, op, n)
+        keep = vals != 0
+        masks, vals = masks[keep], vals[keep]
+    return masks, vals
+
+
+def _dense_is_cheaper(ms: tuple[MassFunction, ...]) -> bool:
+    """Cost model: pairwise ~ Σ |F_acc|·|F_i| pairs, dense ~ (k+1)·n·2^n butterfly steps."""
+    n = ms[0].frame.n
+    if n > T.MAX_DENSE_BITS or (ms[0].exact and n > T.MAX_EXACT_DENSE_BITS):
+        return False
+    size = 1 << n
+    acc, pair_cost = len(ms[0]), 0
+    for m in ms[1:]:
+        pair_cost += acc * len(m)
+        acc = min(acc * len(m), size)
+    dense_cost = (len(ms) + 1) * max(n, 1) * size
+    return pair_cost > dense_cost
+
+
+def _result(ms, masks, vals, exact, normalize=False) -> MassFunction:
+    return MassFunction._from_arrays(ms[0].frame, masks, vals, exact, normalize=normalize)
+
+
+def _dense_product(ms, representation: str) -> np.ndarray:
+    prod = ms[0].to_dense(representation)
+    for m in ms[1:]:
+        prod = prod * m.to_dense(representation)
+    return prod
+
+
+def _from_dense(ms, vector, exact, normalize=False) -> MassFunction:
+    return MassFunction.from_dense(ms[0].frame, vector, normalize=normalize)
+
+
+# -- conjunctive rule (2.39, 2.40) ---------------------------------------------------------
+
+def conjunctive_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Conjunctive rule by its definition, m(A) = Σ_{B ∩ C = A} m1(B) m2(C) (Eq. 2.39).
+
+    Vectorised over all pairs of focal sets; O(|F1|·|F2|) per pair of inputs.
+    """
+    ms, exact = _common((m1, m2) + more)
+    masks, vals = _fold_pairwise(ms, np.bitwise_and)
+    return _result(ms, masks, vals, exact)
+
+
+def conjunctive_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Conjunctive rule as a product of commonalities, q(A) = q1(A) q2(A) (Eq. 2.40).
+
+    Dense: O(k·n·2^n) for k inputs on a frame of n elements.
+    """
+    ms, exact = _common((m1, m2) + more)
+    q = _dense_product(ms, "q")
+    return _from_dense(ms, T.superset_mobius(q), exact)
+
+
+def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Smets' conjunctive rule ⊙ (Eq. 2.39–2.40): Dempster's rule without normalization.
+
+    Always defined; conflict stays on ∅ (flatly contradictory inputs give m(∅) = 1).
+    Computed in whichever of the mass form (2.39) and the commonality form (2.40) is cheaper.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("abc")
+    >>> m = conjunctive(MassFunction(F, {"a": 0.99, "b": 0.01}), MassFunction(F, {"c": 0.99, "b": 0.01}))
+    >>> round(m[""], 4), round(m["b"], 4)
+    (0.9999, 0.0001)
+    """
+    ms = (m1, m2) + more
+    _common(ms)
+    if _dense_is_cheaper(ms):
+        return conjunctive_by_commonalities(*ms)
+    return conjunctive_by_masses(*ms)
+
+
+# -- Dempster's rule (2.30–2.32, 2.36–2.38) -----------------------------------------------------
+
+def _total_conflict() -> TotalConflictError:
+    return TotalConflictError(
+        "total conflict: the mass functions are flatly contradictory (every intersection of focal sets is empty), "
+        "so Dempster's rule is undefined; use ebf.conjunctive() to keep the conflict on ∅"
+    )
+
+
+def _normalized(m: MassFunction) -> MassFunction:
+    try:
+        return m.normalize()
+    except TotalConflictError:
+        raise _total_conflict() from None
+
+
+def dempster_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Dempster's rule by its definition (Eq. 2.30–2.32).
+
+    m(A) = η Σ_{B ∩ C = A} m1(B) m2(C) for A ≠ ∅, m(∅) = 0, with
+    η⁻¹ = 1 − Σ_{B ∩ C = ∅} m1(B) m2(C).
+    """
+    return _normalized(conjunctive_by_masses(m1, m2, *more))
+
+
+def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Dempster's rule in commonality form (Eq. 2.36–2.38).
+
+    q(A) = η q1(A) q2(A) for A ≠ ∅, q(∅) = 1, η⁻¹ = Σ_{B ≠ ∅} (−1)^{|B|+1} q1(B) q2(B).
+    """
+    ms, exact = _common((m1, m2) + more)
+    q = _dense_product(ms, "q")
+    sign = np.where(popcount(np.arange(q.size)) % 2 == 1, 1, -1)
+    sign[0] = 0
+    inv_eta = (q * sign.astype(object if exact else float)).sum()
+    if inv_eta == 0 or (not exact and inv_eta <= 1e-15):
+        raise _total_conflict()
+    q = q / inv_eta
+    q[0] = Fraction(1) if exact else 1.0
+    return _from_dense(ms, T.superset_mobius(q), exact)
+
+
+def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Dempster's rule of combination ⊕ (Eq. 2.30–2.32; product form 2.36–2.38).
+
+    The conjunctive combination (in its cheaper form) renormalized by 1 − conflict.
+    Meant for normalized inputs from distinct evidence (Sect. 2.5); unnormalized inputs
+    are accepted and their ∅ mass counts as conflict.
+
+    Raises
+    ------
+    TotalConflictError
+        If the inputs are flatly contradictory; the conjunctive rule is defined there.
+
+    Examples
+    --------
+    Zadeh's example (Sect. 2.2): both doctors think b unlikely, yet Dempster's rule is certain of it.
+
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("abc")
+    >>> dempster(MassFunction(F, {"a": 0.99, "b": 0.01}), MassFunction(F, {"c": 0.99, "b": 0.01}))["b"]
+    1.0
+    """
+    return _normalized(conjunctive(m1, m2, *more))
+
+
+# -- weight of conflict (2.33–2.34) --------------------------------------------------------------
+
+def conflict_mass(m1: MassFunction, m2: MassFunction, *more: MassFunction):
+    """The conflict K = Σ_{B ∩ C = ∅} m1(B) m2(C) = m_{1⊙2}(∅) (the sum in Eq. 2.32/2.33)."""
+    return conjunctive(m1, m2, *more)[0]
+
+
+def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: float | None = None) -> float:
+    """Shafer's weight of conflict Con = −log(1 − K) (Eq. 2.33), natural log unless ``base``.
+
+    0 without empty intersections, ``inf`` for flatly contradictory inputs; additive,
+    Con(m1..m_{n+1}) = Con(m1..mn) + Con(m1⊕…⊕mn, m_{n+1}) (Eq. 2.34).
+    """
+    k = conflict_mass(m1, m2, *more)
+    if k >= 1:
+        return math.inf
+    value = -math.log(1 - k) if isinstance(k, float) else -math.log(Fraction(1) - k)
+    value = value + 0.0  # -0.0 -> 0.0
+    return value / math.log(base) if base is not None else value
+
+
+# -- disjunctive rule (2.41, 2.42) -------------------------------------------------------------
+
+def disjunctive_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Disjunctive rule by its definition, m(A) = Σ_{B ∪ C = A} m1(B) m2(C) (Eq. 2.41)."""
+    ms, exact = _common((m1, m2) + more)
+    masks, vals = _fold_pairwise(ms, np.bitwise_or)
+    return _result(ms, masks, vals, exact)
+
+
+def disjunctive_by_implicabilities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Disjunctive rule as a product of implicabilities, b(A) = b1(A) b2(A) (Eq. 2.42)."""
+    ms, exact = _common((m1, m2) + more)
+    b = _dense_product(ms, "b")
+    return _from_dense(ms, T.subset_mobius(b), exact)
+
+
+def disjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """The disjunctive rule (Dubois & Prade 1986; Eq. 2.41–2.42): "one of the sources is right".
+
+    Computed in whichever of the mass form (2.41) and the implicability form (2.42) is cheaper.
+    (The converted thesis text prints the rule's circled ∪ as ⊕ in Sect. 2.2.3.)
+    """
+    ms = (m1, m2) + more
+    _common(ms)
+    if _dense_is_cheaper(ms):
+        return disjunctive_by_implicabilities(*ms)
+    return disjunctive_by_masses(*ms)
+
+
+# -- Yager and Dubois–Prade (2.43, 2.44) --------------------------------------------------------
+
+def yager(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Yager's rule (Eq. 2.43): the conjunctive combination with the conflict m⊙(∅) moved to Θ.
+
+    (The thesis writes ⊗ in Eq. 2.43 where the conjunctive ⊙ is meant.) For more than two
+    inputs the conflict of the joint conjunctive combination goes to Θ (Yager's rule is not
+    associative, so this differs from folding it pairwise).
+    """
+    m = conjunctive(m1, m2, *more)
+    masks, vals = m.masks.copy(), m.masses.copy()
+    masks = np.where(masks == 0, m.frame.full, masks) if masks.dtype != object else np.array(
+        [m.frame.full if int(x) == 0 else int(x) for x in masks], dtype=object)
+    return MassFunction._from_arrays(m.frame, masks, vals, m.exact)
+
+
+def dubois_prade(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Dubois and Prade's rule (Eq. 2.44): conflicting pairs give their mass to B ∪ C.
+
+    m(A) = Σ_{B∩C=A} m1(B)m2(C) + Σ_{B∩C=∅, B∪C=A} m1(B)m2(C) for A ≠ ∅, m(∅) = 0.
+    For more than two inputs each tuple of focal sets gives its product to the joint
+    intersection, or to the joint union if that intersection is empty (the rule is not
+    associative). Equals Yager's rule on a two-element frame.
+    """
+    ms, exact = _common((m1, m2) + more)
+    for m in ms:
+        if not m.is_normalized:
+            raise MassError(
+                "Dubois and Prade's rule (Eq. 2.44) is defined for normalized mass functions; "
+                "normalize the inputs first (m.normalize())"
+            )
+    n = ms[0].frame.n
+    inter, union, vals = ms[0].masks, ms[0].masks, ms[0].masses
+    for m in ms[1:]:
+        if inter.dtype == object or m.masks.dtype == object:
+            inter = np.array([int(x) & int(y) for x in inter for y in m.masks], dtype=object)
+            union = np.array([int(x) | int(y) for x in union for y in m.masks], dtype=object)
+        else:
+            inter = np.bitwise_and.outer(inter, m.masks).ravel()
+            union = np.bitwise_or.outer(union, m.masks).ravel()
+        vals = np.multiply.outer(vals, m.masses).ravel()
+    target = np.where(inter != 0, inter, union) if inter.dtype != object else np.array(
+        [int(i) if int(i) != 0 else int(u) for i, u in zip(inter, union)], dtype=object)
+    masks, vals = aggregate(target, vals, n, exact)
+    return _result(ms, masks, vals, exact)
+
+
+# -- cautious rule (2.45–2.47) ---------------------------------------------------------------------
+
+def _weights(ms) -> list[np.ndarray]:
+    for m in ms:
+        m._require_nondogmatic("the cautious rule and conjunctive weights")
+    return [m.to_dense("w") for m in ms]
+
+
+def cautious_by_weights(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Cautious rule via dense conjunctive weights: w12(A) = min(w1(A), w2(A)) (Eq. 2.46–2.47).
+
+    The weights come from multiplicative Möbius transforms of the commonalities (no logs),
+    so exact inputs give exact results.
+    """
+    ms, exact = _common((m1, m2) + more)
+    ws = _weights(ms)
+    w = ws[0]
+    for other in ws[1:]:
+        w = np.minimum(w, other) if not exact else np.array([min(a, b) for a, b in zip(w, other)], dtype=object)
+    q = weights_to_commonalities(w)
+    return _from_dense(ms, T.superset_mobius(q), exact)
+
+
+def cautious_by_simple_functions(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Cautious rule by its definition: the conjunctive combination ⊙_{A ⊂ Θ} A^{min w1(A), w2(A)}
+    of (generalized) simple mass functions (Eq. 2.45, 2.47).
+
+    A^w has m(A) = 1 − w and m(Θ) = w; for w > 1 its "mass" on A is negative (Smets 1995), so the
+    combination runs on raw arrays. Exponential in 2^n pairs; the tests' oracle.
+    """
+    ms, exact = _common((m1, m2) + more)
+    ws = _weights(ms)
+    n, full = ms[0].frame.n, ms[0].frame.full
+    one = Fraction(1) if exact else 1.0
+    masks, vals = np.array([full], dtype=mask_dtype(n)), np.array([one], dtype=object if exact else float)
+    for A in range(full):
+        wA = min(w[A] for w in ws)
+        if wA == 1:
+            continue
+        sm = np.array([A, full], dtype=mask_dtype(n))
+        sv = np.array([one - wA, wA], dtype=object if exact else float)
+        masks, vals = _pairwise(masks, vals, sm, sv, np.bitwise_and, n)
+    return _result(ms, masks, vals, exact)
+
+
+def cautious(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
+    """Denœux's cautious conjunctive rule (Eq. 2.45–2.47), for non-distinct evidence.
+
+    Takes the minimum of the conjunctive weights. Commutative, associative and idempotent
+    (m ∧ m = m). Inputs must be non-dogmatic (m(Θ) > 0).
+
+    Raises
+    ------
+    DogmaticError
+        If an input has m(Θ) = 0 (its weights are undefined); discount it first.
+    """
+    return cautious_by_weights(m1, m2, *more)
+
+
+_RULES = {
+    "conjunctive": conjunctive, "dempster": dempster, "disjunctive": disjunctive,
+    "yager": yager, "dubois_prade": dubois_prade, "cautious": cautious,
+}
+
+
+def combine(masses, rule: str = "dempster") -> MassFunction:
+    """Combine a sequence of mass functions with the named rule (n-ary; see the module docstring)."""
+    ms = tuple(masses)
+    try:
+        fn = _RULES[rule]
+    except KeyError:
+        from .errors import EBFError
+        raise EBFError(f"unknown rule {rule!r}; choose one of {', '.join(_RULES)}") from None
+    if len(ms) == 1:
+        return ms[0]
+    return fn(*ms)

@@ -1,0 +1,150 @@
+"""Fast dense transforms on vectors of length 2^n (thesis Eq. 2.11, 2.18).
+
+A dense vector ``v`` over a frame of n elements has one entry per subset, indexed by
+the subset's bitmask. The four Möbius-family transforms
+
+* subset zeta      ``(Z v)(A) = Σ_{B ⊆ A} v(B)``           (m → b, Eq. 2.10),
+* subset Möbius    ``(M v)(A) = Σ_{B ⊆ A} (−1)^{|A\\B|} v(B)`` (b → m, Eq. 2.11),
+* superset zeta    ``(Z' v)(A) = Σ_{B ⊇ A} v(B)``          (m → q, Eq. 2.17),
+* superset Möbius  ``(M' v)(A) = Σ_{B ⊇ A} (−1)^{|B\\A|} v(B)`` (q → m, Eq. 2.18),
+
+are each computed by n vectorised "butterfly" passes, O(n·2^n) operations instead of
+the O(4^n) of the definitions (the fast Möbius transform of Thoma 1989 / Kennes 1992).
+Pass *i* views the vector as shape (2^{n−i−1}, 2, 2^i) and adds (or subtracts) the
+half without element *i* into the half with it (subset) or the other way round
+(superset). The multiplicative variants replace + by × and − by ÷; they give
+the conjunctive weights of Eq. (2.46) without logarithms, exactly for Fractions.
+
+Every transform works on float arrays and on object arrays of ``fractions.Fraction``
+(exact), and returns a new array.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from .errors import FrameTooLargeError
+
+__all__ = [
+    "MAX_DENSE_BITS",
+    "MAX_EXACT_DENSE_BITS",
+    "check_dense_size",
+    "dense_zeros",
+    "subset_zeta",
+    "subset_mobius",
+    "superset_zeta",
+    "superset_mobius",
+    "subset_zeta_mul",
+    "subset_mobius_mul",
+    "superset_zeta_mul",
+    "superset_mobius_mul",
+    "complement_index",
+]
+
+#: largest frame for which dense float vectors (2^n × 8 bytes) are built: 2^26 → 512 MiB
+MAX_DENSE_BITS = 26
+#: largest frame for dense vectors of exact Fractions (Python objects are slow and big)
+MAX_EXACT_DENSE_BITS = 20
+
+
+def check_dense_size(n: int, exact: bool = False) -> None:
+    """Raise :class:`FrameTooLargeError` if a dense 2^n vector is too large."""
+    limit = MAX_EXACT_DENSE_BITS if exact else MAX_DENSE_BITS
+    if n > limit:
+        kind = "exact (Fraction)" if exact else "float"
+        raise FrameTooLargeError(
+            f"a frame of {n} elements is too large for a dense {kind} representation "
+            f"(2^{n} entries; the limit is 2^{limit}); use the sparse mass-function operations, "
+            "per-set queries such as m.pl(A), or focal-set samples (ebf.sample_focal_sets)"
+        )
+
+
+def dense_zeros(n: int, exact: bool) -> np.ndarray:
+    """A zero vector of length 2^n: float64, or object filled with ``Fraction(0)``."""
+    check_dense_size(n, exact)
+    if exact:
+        return np.full(1 << n, Fraction(0), dtype=object)
+    return np.zeros(1 << n)
+
+
+def _bits(v: np.ndarray) -> int:
+    size = v.shape[0]
+    n = size.bit_length() - 1
+    if size != 1 << n:
+        raise ValueError(f"a dense vector must have length 2^n, got {size}")
+    return n
+
+
+def _prepare(v: np.ndarray) -> tuple[np.ndarray, int]:
+    arr = np.asarray(v)
+    if arr.dtype == object:
+        out = arr.copy()
+    else:
+        out = arr.astype(np.float64, copy=True)
+    n = _bits(out)
+    check_dense_size(n, exact=out.dtype == object)
+    return out, n
+
+
+def _butterfly(v: np.ndarray, superset: bool, op: str) -> np.ndarray:
+    out, n = _prepare(v)
+    src, dst = (1, 0) if superset else (0, 1)
+    for i in range(n):
+        view = out.reshape(-1, 2, 1 << i)
+        a, b = view[:, dst, :], view[:, src, :]
+        if op == "+":
+            a += b
+        elif op == "-":
+            a -= b
+        elif op == "*":
+            a *= b
+        else:
+            a /= b
+    return out
+
+
+def subset_zeta(v: np.ndarray) -> np.ndarray:
+    """``Σ_{B ⊆ A} v(B)`` for every A: m → b (Eq. 2.10)."""
+    return _butterfly(v, superset=False, op="+")
+
+
+def subset_mobius(v: np.ndarray) -> np.ndarray:
+    """``Σ_{B ⊆ A} (−1)^{|A \\ B|} v(B)`` for every A: b → m (Eq. 2.11)."""
+    return _butterfly(v, superset=False, op="-")
+
+
+def superset_zeta(v: np.ndarray) -> np.ndarray:
+    """``Σ_{B ⊇ A} v(B)`` for every A: m → q (Eq. 2.17)."""
+    return _butterfly(v, superset=True, op="+")
+
+
+def superset_mobius(v: np.ndarray) -> np.ndarray:
+    """``Σ_{B ⊇ A} (−1)^{|B \\ A|} v(B)`` for every A: q → m (Eq. 2.18)."""
+    return _butterfly(v, superset=True, op="-")
+
+
+def subset_zeta_mul(v: np.ndarray) -> np.ndarray:
+    """``Π_{B ⊆ A} v(B)`` for every A."""
+    return _butterfly(v, superset=False, op="*")
+
+
+def subset_mobius_mul(v: np.ndarray) -> np.ndarray:
+    """``Π_{B ⊆ A} v(B)^{(−1)^{|A \\ B|}}`` for every A (inverse of :func:`subset_zeta_mul`)."""
+    return _butterfly(v, superset=False, op="/")
+
+
+def superset_zeta_mul(v: np.ndarray) -> np.ndarray:
+    """``Π_{B ⊇ A} v(B)`` for every A."""
+    return _butterfly(v, superset=True, op="*")
+
+
+def superset_mobius_mul(v: np.ndarray) -> np.ndarray:
+    """``Π_{B ⊇ A} v(B)^{(−1)^{|B \\ A|}}`` for every A; with v = q this is 1/w of Eq. (2.46)."""
+    return _butterfly(v, superset=True, op="/")
+
+
+def complement_index(n: int) -> np.ndarray:
+    """Index array mapping A to Θ \\ A (so ``v[complement_index(n)]`` is ``A ↦ v(Ā)``)."""
+    return (1 << n) - 1 - np.arange(1 << n, dtype=np.int64)
