@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 
 from .errors import MassError
@@ -24,7 +26,6 @@ def discount(m: MassFunction, rate) -> MassFunction:
     """
     if isinstance(rate, bool) or not 0 <= rate <= 1:
         raise MassError(f"the discount rate must lie in [0, 1], got {rate!r}")
-    from fractions import Fraction
     exact = m.exact and isinstance(rate, (int, Fraction))
     src = m if exact else m.to_float()
     alpha = Fraction(rate) if exact else float(rate)

@@ -155,10 +155,9 @@ class MassFunction(Mapping):
             keep = values != 0
             masks, values = masks[keep], values[keep]
         if normalize:
-            total = _sum(values, exact)
-            empty = values[masks == 0] if masks.size else values[:0]
-            nonempty_total = total - (empty[0] if empty.size else 0)
-            if nonempty_total <= 0 or (not exact and nonempty_total <= SUM_TOL):
+            # sum the non-empty masses directly: 1 − m(∅) would cancel catastrophically under high conflict
+            nonempty_total = _sum(values[masks != 0], exact)
+            if nonempty_total <= 0:
                 raise TotalConflictError(
                     "cannot normalize: all mass is on the empty set (or there is none); "
                     "the evidence is flatly contradictory — keep it unnormalized"
