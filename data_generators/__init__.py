@@ -1,0 +1,1 @@
+"""Seeded synthetic data for every experiment; filled by the chapter issues."""
