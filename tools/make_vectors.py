@@ -1,0 +1,688 @@
+"""Write the published test vectors in tests/vectors/ from ebf's exact definitional forms.
+
+    python tools/make_vectors.py            # (re)write tests/vectors/*.json
+    python tools/make_vectors.py --check    # regenerate in memory; exit 1 if the files differ
+    python tools/make_vectors.py --out DIR  # write somewhere else
+
+Every case is drawn with ``numpy.random.default_rng(seed)`` (one seed per topic, stored in
+the file) as a mass function (or likelihoods, or a probability distribution) with small
+``fractions.Fraction`` masses, and its expected result is computed with Fractions by the
+*definitional* form of the operation in ebf — the form that follows the thesis' equation
+literally (``ebf.conjunctive_by_masses`` for Eq. 2.39, ``m.bel(A)`` summing Eq. 2.6 over the
+focal sets, ``ebf.condition_by_combination`` for Eq. 2.54, ...), never the fast transform
+that the tests then check. Float quantities (entropies, the weight of conflict) are
+evaluated from the exact inputs in 60-digit decimal arithmetic and written correctly
+rounded with 17 significant digits.
+
+The output is deterministic: the same numpy and ebf give byte-identical files (keys sorted,
+cases sorted by id, a fixed serializer). The format is described in tests/vectors/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import defaultdict
+from decimal import Decimal, localcontext
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:  # run from a checkout without installing ebf
+    sys.path.insert(0, str(ROOT))
+
+import ebf  # noqa: E402
+from ebf import MassFunction  # noqa: E402
+
+VECTORS = ROOT / "tests" / "vectors"
+FORMAT = "ebf-vectors/1"
+GENERATOR = "tools/make_vectors.py"
+LABELS = "abcdef"     # frames are prefixes of this, 1 to 6 elements
+OMEGA = "uvwxyz"      # the conditioning frame Ω of the conditional topic
+REPRESENTATIONS = ("m", "b", "bel", "pl", "q", "w")
+
+# -- subsets, values and mass functions as JSON --------------------------------------------------
+
+
+def subset_str(frame: str, mask: int) -> str:
+    """A subset as the string of its labels in frame order ("" for ∅)."""
+    return "".join(frame[i] for i in range(len(frame)) if mask >> i & 1)
+
+
+def rational(x) -> str:
+    """An exact value as "p/q" (integers as "1", "0"); refuses anything that is not exact."""
+    if not isinstance(x, (int, Fraction)) or isinstance(x, bool):
+        raise TypeError(f"expected an exact value, got {x!r} ({type(x).__name__})")
+    return str(Fraction(x))
+
+
+def mass_json(m: MassFunction) -> dict:
+    """Focal sets only: {subset: "p/q"}."""
+    frame = "".join(m.frame.labels)
+    if not m.exact:
+        raise TypeError("the vectors are built from exact mass functions only")
+    return {subset_str(frame, mask): rational(v) for mask, v in m.to_dict().items()}
+
+
+def all_subsets_json(frame: str, value_of, skip_full: bool = False) -> dict:
+    """{subset: "p/q"} over all 2^n subsets (without Θ if ``skip_full``)."""
+    full = (1 << len(frame)) - 1
+    return {subset_str(frame, A): rational(value_of(A)) for A in range(1 << len(frame)) if not (skip_full and A == full)}
+
+
+def to_float17(x: Decimal) -> float:
+    """The double nearest to a high-precision Decimal (written later with 17 significant digits)."""
+    return float(x) + 0.0
+
+
+def _dec(x: Fraction) -> Decimal:
+    return Decimal(x.numerator) / Decimal(x.denominator)
+
+
+def dec_log(x: Fraction, base) -> Decimal:
+    """log_base(x) in the current decimal context; base 2 or "e"."""
+    value = _dec(x).ln()
+    return value if base == "e" else value / Decimal(base).ln()
+
+
+def entropy_dec(probabilities, base) -> Decimal:
+    """−Σ p log p (Eq. 2.85) for exact p, 0·log 0 = 0, in 60-digit decimals."""
+    with localcontext() as ctx:
+        ctx.prec = 60
+        total = Decimal(0)
+        for p in probabilities:
+            if p > 0:
+                total -= _dec(p) * dec_log(p, base)
+        return +total
+
+
+def error_json(exc: BaseException) -> dict:
+    """{"error": ClassName} for an ebf error (the class must be exported by ebf)."""
+    name = type(exc).__name__
+    if not (isinstance(exc, ebf.EBFError) and getattr(ebf, name, None) is type(exc)):
+        raise TypeError(f"unexpected exception {exc!r} while generating the vectors") from exc
+    return {"error": name}
+
+
+def expect(fn):
+    """Evaluate ``fn()``; an ebf error becomes the expected {"error": ...}."""
+    try:
+        return fn()
+    except ebf.EBFError as exc:
+        return error_json(exc)
+
+
+# -- deterministic JSON ---------------------------------------------------------------------------
+
+
+def _scalar_json(x) -> str:
+    if isinstance(x, bool) or x is None:
+        return json.dumps(x)
+    if isinstance(x, float):
+        if not np.isfinite(x):
+            raise ValueError("non-finite floats have no JSON form; leave such cases out")
+        text = format(x, ".17g")
+        return text if any(c in text for c in ".eE") else text + ".0"
+    if isinstance(x, int):
+        return str(x)
+    if isinstance(x, str):
+        return json.dumps(x, ensure_ascii=False)
+    raise TypeError(f"cannot serialize {x!r}")
+
+
+def _is_scalar(x) -> bool:
+    return not isinstance(x, (dict, list))
+
+
+#: the file header's and each case's fields come first, in this order; every other key is sorted
+FIELD_ORDER = ("format", "topic", "description", "generator", "seed", "cases",
+               "id", "operation", "frame", "params", "inputs", "expected")
+
+
+def _key_rank(item) -> tuple:
+    k = item[0]
+    return (0, FIELD_ORDER.index(k), "") if k in FIELD_ORDER else (1, 0, k)
+
+
+def dumps(x, indent: int = 0) -> str:
+    """JSON: the fields of FIELD_ORDER in that order, other keys sorted; objects and arrays of
+    scalars on one line; floats with ``'%.17g'`` (17 significant digits, trailing zeros dropped)."""
+    pad, inner = " " * indent, " " * (indent + 2)
+    if isinstance(x, dict):
+        items = sorted(x.items(), key=_key_rank)
+        if all(_is_scalar(v) for _, v in items):
+            return "{" + ", ".join(f"{json.dumps(k, ensure_ascii=False)}: {_scalar_json(v)}" for k, v in items) + "}"
+        body = ",\n".join(f"{inner}{json.dumps(k, ensure_ascii=False)}: {dumps(v, indent + 2)}" for k, v in items)
+        return "{\n" + body + "\n" + pad + "}"
+    if isinstance(x, list):
+        if all(_is_scalar(v) for v in x):
+            return "[" + ", ".join(_scalar_json(v) for v in x) + "]"
+        return "[\n" + ",\n".join(inner + dumps(v, indent + 2) for v in x) + "\n" + pad + "]"
+    return _scalar_json(x)
+
+
+# -- random exact inputs -----------------------------------------------------------------------------
+
+
+def fractions_summing_to_one(rng: np.random.Generator, k: int, total=Fraction(1)) -> list[Fraction]:
+    """k positive Fractions with small denominators summing to ``total``."""
+    weights = [int(w) for w in rng.integers(1, 10, size=k)]
+    s = sum(weights)
+    return [total * Fraction(w, s) for w in weights]
+
+
+def pick(rng: np.random.Generator, pool: list[int], k: int) -> list[int]:
+    """k distinct elements of ``pool`` (sorted)."""
+    k = min(k, len(pool))
+    idx = rng.choice(len(pool), size=k, replace=False)
+    return sorted(pool[int(i)] for i in idx)
+
+
+def make_mass(frame: str, masses: dict[int, Fraction]) -> MassFunction:
+    m = MassFunction(frame, masses)
+    if not (m.exact and sum(masses.values()) == 1):
+        raise RuntimeError(f"generator bug: {masses} is not an exact mass function")
+    return m
+
+
+KINDS = ("generic", "nondogmatic", "unnormalized", "unnormalized_nondogmatic", "dogmatic", "bayesian",
+         "consonant", "simple", "vacuous", "categorical", "total_conflict")
+
+
+def random_mass(rng: np.random.Generator, n: int, kind: str) -> MassFunction:
+    """An exact mass function of the given kind on the frame LABELS[:n]."""
+    frame, full = LABELS[:n], (1 << n) - 1
+    nonempty = list(range(1, full + 1))
+    most = min(2 + n, len(nonempty))
+    if kind == "vacuous":
+        return MassFunction.vacuous(frame)
+    if kind == "total_conflict":
+        return make_mass(frame, {0: Fraction(1)})
+    if kind == "categorical":
+        return MassFunction.categorical(frame, int(rng.integers(1, full + 1)))
+    if kind == "simple":
+        if n == 1:
+            raise ValueError("no simple mass function with a strict non-empty focal set on one element")
+        A = int(rng.integers(1, full))
+        w = Fraction(int(rng.integers(1, 10)), 10)
+        return make_mass(frame, {A: 1 - w, full: w})
+    if kind == "bayesian":
+        sets = pick(rng, [1 << i for i in range(n)], int(rng.integers(1, n + 1)))
+    elif kind == "consonant":
+        order = [int(i) for i in rng.permutation(n)]
+        chain = [sum(1 << order[j] for j in range(length)) for length in range(1, n + 1)]
+        sets = pick(rng, chain, int(rng.integers(1, n + 1)))
+    elif kind == "dogmatic":
+        if n == 1:
+            raise ValueError("a normalized dogmatic mass function needs at least two elements")
+        sets = pick(rng, nonempty[:-1], int(rng.integers(1, most + 1)))
+    elif kind in ("generic", "unnormalized"):
+        sets = pick(rng, nonempty, int(rng.integers(1, most + 1)))
+    elif kind in ("nondogmatic", "unnormalized_nondogmatic"):
+        sets = sorted(set(pick(rng, nonempty, int(rng.integers(1, most + 1)))) | {full})
+    else:
+        raise ValueError(f"unknown kind {kind!r}")
+    if kind.startswith("unnormalized"):
+        sets = [0] + sets
+    return make_mass(frame, dict(zip(sets, fractions_summing_to_one(rng, len(sets)))))
+
+
+def kinds_for(n: int) -> list[str]:
+    out = [k for k in KINDS if not (n == 1 and k in ("simple", "dogmatic"))]
+    return out
+
+
+def conflicting_pair(rng: np.random.Generator, n: int, eps_range=(20, 100)) -> tuple[MassFunction, MassFunction]:
+    """Highly (not totally) conflicting: m1 lives mostly inside S, m2 mostly inside Θ \\ S."""
+    frame, full = LABELS[:n], (1 << n) - 1
+    S = int(rng.integers(1, full))
+    T = full ^ S
+    out = []
+    for inside in (S, T):
+        subs = [A for A in range(1, full + 1) if A & ~inside == 0]
+        sets = pick(rng, subs, int(rng.integers(1, min(3, len(subs)) + 1)))
+        eps = Fraction(1, int(rng.integers(*eps_range)))
+        masses = dict(zip(sets, fractions_summing_to_one(rng, len(sets), 1 - eps)))
+        leak = int(rng.choice([A for A in range(1, full + 1) if A & ~inside]))  # reaches the other side
+        masses[leak] = masses.get(leak, 0) + eps
+        out.append(make_mass(frame, masses))
+    return out[0], out[1]
+
+
+def disjoint_pair(rng: np.random.Generator, n: int) -> tuple[MassFunction, MassFunction]:
+    """Totally conflicting: every focal set of m1 is disjoint from every focal set of m2."""
+    frame, full = LABELS[:n], (1 << n) - 1
+    S = int(rng.integers(1, full))
+    out = []
+    for inside in (S, full ^ S):
+        subs = [A for A in range(1, full + 1) if A & ~inside == 0]
+        sets = pick(rng, subs, int(rng.integers(1, min(3, len(subs)) + 1)))
+        out.append(make_mass(frame, dict(zip(sets, fractions_summing_to_one(rng, len(sets))))))
+    return out[0], out[1]
+
+
+def random_fraction01(rng: np.random.Generator) -> Fraction:
+    """A likelihood in [0, 1]: 0 and 1 sometimes, otherwise p/q with q <= 12."""
+    r = rng.random()
+    if r < 0.12:
+        return Fraction(0)
+    if r < 0.24:
+        return Fraction(1)
+    q = int(rng.integers(2, 13))
+    return Fraction(int(rng.integers(1, q)), q)
+
+
+# -- case bookkeeping ----------------------------------------------------------------------------
+
+
+class Cases:
+    """Collects the cases of one topic and numbers them per operation."""
+
+    def __init__(self, topic: str):
+        self.topic = topic
+        self.cases: list[dict] = []
+        self._count: dict[str, int] = defaultdict(int)
+        self._seen: set[str] = set()
+
+    def add(self, operation: str, frame: str, inputs: dict, expected, params: dict | None = None) -> None:
+        """Append a case (a repeat of an earlier operation, frame, inputs and params is dropped)."""
+        key = dumps([operation, frame, inputs, params or {}])
+        if key in self._seen:
+            return
+        self._seen.add(key)
+        self._count[operation] += 1
+        self.cases.append({
+            "id": f"{self.topic}/{operation}/{self._count[operation]:03d}",
+            "operation": operation,
+            "frame": frame,
+            "inputs": inputs,
+            "params": params or {},
+            "expected": expected,
+        })
+
+
+def frame_of(m: MassFunction) -> str:
+    return "".join(m.frame.labels)
+
+
+# -- topics ------------------------------------------------------------------------------------------
+
+
+def representations(rng: np.random.Generator) -> list[dict]:
+    c = Cases("representations")
+    for n in range(1, 7):
+        kinds = kinds_for(n)
+        if n >= 5:  # bigger frames: fewer kinds, the vectors stay small
+            kinds = ["generic", "nondogmatic", "unnormalized_nondogmatic", "dogmatic", "bayesian", "consonant"]
+        for kind in kinds:
+            m = random_mass(rng, n, kind)
+            frame = frame_of(m)
+            definitional = {"m": m.__getitem__, "b": m.b, "bel": m.bel, "pl": m.pl, "q": m.q, "w": m.w}
+            for rep in REPRESENTATIONS:
+                expected = expect(lambda: all_subsets_json(frame, definitional[rep], skip_full=rep == "w"))
+                c.add(rep, frame, {"m": mass_json(m)}, expected)
+    return c.cases
+
+
+def conversions(rng: np.random.Generator) -> list[dict]:
+    c = Cases("conversions")
+    for n in range(1, 7):
+        kinds = ["generic", "nondogmatic", "unnormalized", "unnormalized_nondogmatic", "dogmatic", "bayesian", "consonant"]
+        if n == 1:
+            kinds = ["generic", "unnormalized", "total_conflict"]
+        if n >= 5:
+            kinds = ["nondogmatic", "unnormalized_nondogmatic", "dogmatic"]
+        for kind in kinds:
+            m = random_mass(rng, n, kind)
+            frame = frame_of(m)
+            definitional = {"b": m.b, "bel": m.bel, "pl": m.pl, "q": m.q, "w": m.w}
+            for rep in ("b", "bel", "pl", "q", "w"):
+                if rep == "w" and m.is_dogmatic:
+                    continue  # w exists only for m(Θ) > 0
+                vector = all_subsets_json(frame, definitional[rep], skip_full=rep == "w")
+                c.add(f"from_{rep}", frame, {rep: vector}, mass_json(m))
+    return c.cases
+
+
+def _yager_by_masses(m1: MassFunction, m2: MassFunction) -> MassFunction:
+    """Eq. (2.43) literally: the conjunctive combination (2.39) with m⊙(∅) moved onto Θ."""
+    conj = ebf.conjunctive_by_masses(m1, m2).to_dict()
+    full = m1.frame.full
+    empty = conj.pop(0, Fraction(0))
+    conj[full] = conj.get(full, Fraction(0)) + empty
+    return MassFunction(m1.frame, conj)
+
+
+def _weight_of_conflict(ms) -> float:
+    """Con = −ln(1 − K) (Eq. 2.33) with K = m⊙(∅) from the definitional conjunctive rule."""
+    K = ebf.conjunctive_by_masses(*ms)[0]
+    with localcontext() as ctx:
+        ctx.prec = 60
+        return to_float17(-dec_log(1 - K, "e"))
+
+
+RULES = {
+    "conjunctive": lambda *ms: mass_json(ebf.conjunctive_by_masses(*ms)),
+    "dempster": lambda *ms: mass_json(ebf.dempster_by_masses(*ms)),
+    "disjunctive": lambda *ms: mass_json(ebf.disjunctive_by_masses(*ms)),
+    "yager": lambda m1, m2: mass_json(_yager_by_masses(m1, m2)),
+    "dubois_prade": lambda m1, m2: mass_json(ebf.dubois_prade(m1, m2)),
+    "cautious": lambda *ms: mass_json(ebf.cautious_by_simple_functions(*ms)),
+    "conflict_mass": lambda *ms: rational(ebf.conjunctive_by_masses(*ms)[0]),
+    "weight_of_conflict": lambda *ms: _weight_of_conflict(ms),
+}
+ASSOCIATIVE = ("conjunctive", "dempster", "disjunctive", "cautious", "conflict_mass", "weight_of_conflict")
+
+
+def rules(rng: np.random.Generator) -> list[dict]:
+    c = Cases("rules")
+    groups: list[tuple[MassFunction, ...]] = []
+    F = "abc"
+    groups.append((make_mass(F, {1: Fraction(99, 100), 2: Fraction(1, 100)}),   # Zadeh's example (Sect. 2.2)
+                   make_mass(F, {4: Fraction(99, 100), 2: Fraction(1, 100)})))
+    pair_kinds = [("generic", "generic"), ("nondogmatic", "nondogmatic"), ("unnormalized_nondogmatic", "nondogmatic"),
+                  ("bayesian", "bayesian"), ("consonant", "consonant"), ("dogmatic", "nondogmatic"),
+                  ("simple", "simple"), ("vacuous", "generic"), ("categorical", "nondogmatic"), ("bayesian", "consonant"),
+                  ("nondogmatic", "simple"), ("unnormalized_nondogmatic", "unnormalized_nondogmatic")]
+    for n in range(1, 7):
+        for k1, k2 in pair_kinds:
+            if n == 1 and "simple" in (k1, k2) or n == 1 and "dogmatic" in (k1, k2):
+                continue
+            if n >= 5 and (k1, k2) not in (("generic", "generic"), ("nondogmatic", "nondogmatic"), ("dogmatic", "nondogmatic"),
+                                           ("unnormalized_nondogmatic", "nondogmatic"), ("nondogmatic", "simple")):
+                continue
+            groups.append((random_mass(rng, n, k1), random_mass(rng, n, k2)))
+        if n >= 2:
+            groups.append(conflicting_pair(rng, n))
+            groups.append(disjoint_pair(rng, n))
+    m = random_mass(rng, 3, "nondogmatic")
+    groups.append((m, m))  # idempotence of the cautious rule
+    for n in (2, 3, 4):  # three sources for the associative rules
+        groups.append(tuple(random_mass(rng, n, k) for k in ("nondogmatic", "unnormalized_nondogmatic", "nondogmatic")))
+    groups.append(tuple(random_mass(rng, 3, k) for k in ("generic", "dogmatic", "bayesian")))
+    for ms in groups:
+        frame = frame_of(ms[0])
+        inputs = {f"m{i + 1}": mass_json(m) for i, m in enumerate(ms)}
+        for op, fn in RULES.items():
+            if len(ms) > 2 and op not in ASSOCIATIVE:
+                continue  # Yager's and Dubois-Prade's rules are not associative: binary cases only
+            if op == "weight_of_conflict" and ebf.conjunctive_by_masses(*ms)[0] == 1:
+                continue  # Con = +inf has no JSON number; conflict_mass covers total conflict
+            c.add(op, frame, inputs, expect(lambda: fn(*ms)), {"base": "e"} if op == "weight_of_conflict" else None)
+    return c.cases
+
+
+def conditioning(rng: np.random.Generator) -> list[dict]:
+    c = Cases("conditioning")
+    for n in range(1, 7):
+        kinds = ["generic", "unnormalized", "dogmatic", "bayesian", "consonant", "nondogmatic"]
+        if n == 1:
+            kinds = ["generic", "unnormalized"]
+        if n >= 5:
+            kinds = ["generic", "unnormalized_nondogmatic", "consonant"]
+        for kind in kinds:
+            m = random_mass(rng, n, kind)
+            frame, full = frame_of(m), m.frame.full
+            givens = pick(rng, list(range(1, full + 1)), 2)
+            if kind == "bayesian" and n >= 2:  # a given set of plausibility 0 (when there is one)
+                impossible = full ^ int(np.bitwise_or.reduce(m.masks))
+                if impossible:
+                    givens.append(impossible)
+            for A in givens:
+                for normalize in (True, False):
+                    expected = expect(lambda: mass_json(ebf.condition_by_combination(m, A, normalize=normalize)))
+                    c.add("condition", frame, {"m": mass_json(m)}, expected,
+                          {"given": subset_str(frame, A), "normalize": normalize})
+    m = random_mass(rng, 3, "generic")
+    for A in (0, 7):  # conditioning on ∅ and on Θ
+        for normalize in (True, False):
+            expected = expect(lambda: mass_json(ebf.condition_by_combination(m, A, normalize=normalize)))
+            c.add("condition", "abc", {"m": mass_json(m)}, expected, {"given": subset_str("abc", A), "normalize": normalize})
+    return c.cases
+
+
+def conditional(rng: np.random.Generator) -> list[dict]:
+    c = Cases("conditional")
+    for n in range(1, 6):
+        for k in (1, 2, 3, 4):
+            if n == 5 and k == 4:
+                continue
+            omega, frame = OMEGA[:k], LABELS[:n]
+            kinds = ["generic", "consonant", "bayesian", "nondogmatic", "unnormalized"] if n > 1 else ["generic", "unnormalized"]
+            models = {w: random_mass(rng, n, kinds[int(rng.integers(len(kinds)))]) for w in omega}
+            inputs = {"models": {w: mass_json(m) for w, m in models.items()}}
+            for _ in range(2):
+                given = subset_str(omega, int(rng.integers(1, 1 << k)))
+                res = ebf.set_conditional_by_masses(models, given)  # Eq. (2.60)
+                c.add("set_conditional", frame, inputs, mass_json(res), {"omega": omega, "given": given})
+                if not all(models[w].is_normalized for w in given):
+                    continue  # Eq. (2.61)-(2.62) hold for normalized singleton conditionals
+                B = int(rng.integers(0, 1 << n))
+                params = {"omega": omega, "given": given, "subset": subset_str(frame, B)}
+                c.add("set_conditional_bel", frame, inputs, rational(res.bel(B)), params)  # bel (2.6) of (2.60)
+                c.add("set_conditional_pl", frame, inputs, rational(res.pl(B)), params)
+    return c.cases
+
+
+def _likelihoods_json(frame: str, lik: list[Fraction]) -> dict:
+    return {x: rational(v) for x, v in zip(frame, lik)}
+
+
+def gbt(rng: np.random.Generator) -> list[dict]:
+    c = Cases("gbt")
+    observations = []
+    for n in range(1, 7):
+        for n_obs in (1, 1, 2, 3) if n <= 4 else (1, 2):
+            observations.append((LABELS[:n], [[random_fraction01(rng) for _ in range(n)] for _ in range(n_obs)]))
+    observations.append(("abc", [[Fraction(0)] * 3]))                                   # impossible observation
+    observations.append(("abc", [[Fraction(1, 2), Fraction(0), Fraction(1, 3)], [Fraction(0), Fraction(1), Fraction(0)]]))  # jointly impossible
+    observations.append(("abcd", [[Fraction(1)] * 4]))                                  # uninformative
+    for frame, liks in observations:
+        inputs = {"likelihoods": [_likelihoods_json(frame, lik) for lik in liks]}
+        for normalize in (True, False):
+            params = {"normalize": normalize}
+
+            def per_set(form):
+                g = ebf.GBT(frame, *liks, normalize=normalize)  # Eq. (2.70)-(2.74) for one set at a time
+                return all_subsets_json(frame, lambda A: getattr(g, form)(A))
+
+            c.add("gbt_m", frame, inputs,
+                  expect(lambda: {k: v for k, v in per_set("m").items() if v != "0"}), params)
+            for form in ("bel", "pl", "q"):
+                c.add(f"gbt_{form}", frame, inputs, expect(lambda: per_set(form)), params)
+    # with a prior, Eq. (2.75): m[y, e0] = m[y] ⊕ m[e0]
+    for n in range(1, 6):
+        for kind in ("generic", "bayesian", "vacuous", "consonant"):
+            if n == 1 and kind in ("consonant", "bayesian"):
+                continue
+            prior = random_mass(rng, n, kind)
+            frame = frame_of(prior)
+            liks = [[random_fraction01(rng) for _ in range(n)] for _ in range(int(rng.integers(1, 3)))]
+            inputs = {"prior": mass_json(prior), "likelihoods": [_likelihoods_json(frame, lik) for lik in liks]}
+            for normalize in (True, False):
+                expected = expect(lambda: mass_json(ebf.gbt_posterior_by_dempster(prior, *liks, normalize=normalize)))
+                c.add("gbt_posterior", frame, inputs, expected, {"normalize": normalize})
+    prior = make_mass("abc", {1: Fraction(1, 2), 2: Fraction(1, 2)})
+    liks = [[Fraction(0), Fraction(0), Fraction(1)]]  # impossible under every focal set of the prior
+    for normalize in (True, False):
+        expected = expect(lambda: mass_json(ebf.gbt_posterior_by_dempster(prior, *liks, normalize=normalize)))
+        c.add("gbt_posterior", "abc", {"prior": mass_json(prior), "likelihoods": [_likelihoods_json("abc", liks[0])]},
+              expected, {"normalize": normalize})
+    return c.cases
+
+
+def _betp_json(m: MassFunction) -> dict:
+    return {x: rational(v) for x, v in ebf.pignistic(m).items()}
+
+
+def decision(rng: np.random.Generator) -> list[dict]:
+    c = Cases("decision")
+    for n in range(1, 7):
+        for kind in kinds_for(n) if n <= 4 else ["generic", "unnormalized", "consonant"]:
+            m = random_mass(rng, n, kind)
+            frame = frame_of(m)
+            c.add("pignistic", frame, {"m": mass_json(m)}, expect(lambda: _betp_json(m)))
+            if kind == "total_conflict":
+                continue
+            values = {x: Fraction(int(rng.integers(-10, 11)), int(rng.integers(1, 5))) for x in frame}
+            expected = expect(lambda: rational(ebf.expected_value(m, values)))
+            c.add("expected_value", frame, {"m": mass_json(m), "values": {x: rational(v) for x, v in values.items()}}, expected)
+    return c.cases
+
+
+def _float_of(fn):
+    with localcontext() as ctx:
+        ctx.prec = 60
+        return to_float17(fn())
+
+
+def uncertainty(rng: np.random.Generator) -> list[dict]:
+    c = Cases("uncertainty")
+    base = 2
+    for n in range(1, 7):
+        dists = [[Fraction(1, n)] * n]                                               # uniform: log2 n
+        for _ in range(2):
+            dists.append(fractions_summing_to_one(rng, n))
+        if n >= 2:
+            p = fractions_summing_to_one(rng, n - 1) + [Fraction(0)]                    # with a zero
+            dists.append([p[int(i)] for i in rng.permutation(n)])
+        for p in dists:
+            c.add("shannon_entropy", LABELS[:n], {"p": {x: rational(v) for x, v in zip(LABELS, p)}},
+                  _float_of(lambda: entropy_dec(p, base)), {"base": base})
+    c.add("shannon_entropy", "abcd", {"p": {x: "1/4" for x in "abcd"}}, _float_of(lambda: entropy_dec([Fraction(1, 4)] * 4, "e")),
+          {"base": "e"})
+    for n in range(1, 7):
+        kinds = [k for k in kinds_for(n) if not k.startswith("unnormalized") and k != "total_conflict"]
+        if n >= 5:
+            kinds = ["generic", "nondogmatic", "consonant", "bayesian"]
+        for kind in kinds:
+            m = random_mass(rng, n, kind)
+            frame = frame_of(m)
+            inputs = {"m": mass_json(m)}
+
+            def gh():  # Eq. (2.87)
+                return sum((_dec(v) * dec_log(Fraction(bin(A).count("1")), base) for A, v in m.to_dict().items()), Decimal(0))
+
+            c.add("generalized_hartley", frame, inputs, _float_of(gh), {"base": base})
+            p_au = ebf.aggregate_uncertainty_distribution(m)  # exact maximizer (Eq. 2.88)
+            c.add("aggregate_uncertainty_distribution", frame, inputs, {x: rational(v) for x, v in p_au.items()})
+            c.add("aggregate_uncertainty", frame, inputs, _float_of(lambda: entropy_dec(p_au.values(), base)), {"base": base})
+            betp = ebf.pignistic(m)
+            c.add("pignistic_entropy", frame, inputs, _float_of(lambda: entropy_dec(betp.values(), base)), {"base": base})
+    m = random_mass(rng, 3, "unnormalized")  # the measures are defined for normalized m only
+    for op in ("generalized_hartley", "aggregate_uncertainty"):
+        fn = getattr(ebf, op)
+        expected = expect(lambda: fn(m))
+        if not isinstance(expected, dict):  # the vectors never hold a float computed by ebf itself
+            raise RuntimeError(f"{op} of an unnormalized m was expected to raise MassError")
+        c.add(op, "abc", {"m": mass_json(m)}, expected, {"base": base})
+    return c.cases
+
+
+TOPICS = {
+    # topic: (seed, builder, description)
+    "representations": (2014_01, representations,
+        "Every representation of a mass function over all 2^n subsets, from its definition for one set at a time: "
+        "m; implicability b(A) = sum over B subset of A of m(B), empty set included (Eq. 2.10); belief bel(A) = "
+        "sum over non-empty B subset of A (Eq. 2.6-2.7); plausibility pl(A) = sum over B meeting A (Eq. 2.14-2.15); "
+        "commonality q(A) = sum over B superset of A (Eq. 2.17); conjunctive weight w(A) = product over B superset of A "
+        "of q(B)^((-1)^(|B|-|A|+1)) for A != Theta (Eq. 2.46; Theta is not listed; DogmaticError if m(Theta) = 0). "
+        "Inputs include unnormalized (m(empty) > 0), dogmatic, Bayesian, consonant, simple, vacuous and categorical m."),
+    "conversions": (2014_02, conversions,
+        "Every conversion back to m: the input is one representation (b, bel, pl, q over all 2^n subsets; w over all "
+        "subsets but Theta) of the expected mass function (inverse transforms Eq. 2.11, 2.12, 2.18, 2.45; for bel, "
+        "m(empty) = 1 - bel(Theta); for pl, b(complement of A) = 1 - pl(A))."),
+    "rules": (2014_03, rules,
+        "Combination rules: conjunctive (Eq. 2.39), Dempster (Eq. 2.30-2.32; TotalConflictError under total conflict), "
+        "disjunctive (Eq. 2.41), Yager (Eq. 2.43: conflict to Theta), Dubois-Prade (Eq. 2.44: conflicting pairs to "
+        "the union; MassError for unnormalized inputs), the cautious rule (Eq. 2.45-2.47: minimum of conjunctive weights; "
+        "DogmaticError if an input has m(Theta) = 0), the conflict K = m_conjunctive(empty) and Shafer's weight of "
+        "conflict Con = -ln(1 - K) (Eq. 2.33; float, natural log; total conflict, Con = inf, is left out). Cases with "
+        "three inputs only for the associative rules (and K, Con)."),
+    "conditioning": (2014_04, conditioning,
+        "Dempster's rule of conditioning m[A] = m (+) m_A with m_A(A) = 1 (Eq. 2.54-2.56), normalized, and the "
+        "unnormalized m (conjunctive) m_A keeping the conflict on the empty set; TotalConflictError when normalized and "
+        "pl(A) = 0."),
+    "conditional": (2014_05, conditional,
+        "Conditional belief functions from singleton conditionals m[w] on Theta, one per element w of a second frame "
+        "Omega (labels u..z): m[A] is the disjunctive combination of m[w], w in A (Eq. 2.59-2.60; unnormalized m[w] "
+        "allowed); bel[A](B) and pl[A](B) of that mass function, given for normalized m[w] only, where they equal "
+        "Eq. 2.61-2.62."),
+    "gbt": (2014_06, gbt,
+        "Smets' generalized Bayesian theorem from singleton likelihoods l(x) = pl[x](y) in [0, 1]: m (Eq. 2.70), bel "
+        "(2.71), pl (2.72), q (2.73), normalized by eta (2.74) or not; several conditionally independent observations "
+        "multiply their likelihoods (2.76-2.77); gbt_posterior combines the GBT mass function with a prior by Dempster's "
+        "rule (2.75; conjunctive rule when not normalized). TotalConflictError if the normalized result is undefined."),
+    "decision": (2014_07, decision,
+        "The pignistic transformation BetP(a) = sum over A containing a of m(A) / (|A| (1 - m(empty))) (Eq. 2.83; "
+        "TotalConflictError if m(empty) = 1), and the pignistic expected value E(X) = sum of X(a) BetP(a) (Eq. 2.84)."),
+    "uncertainty": (2014_08, uncertainty,
+        "Uncertainty measures as floats (17 significant digits, the double nearest to the exact value): Shannon entropy "
+        "(Eq. 2.85), generalized Hartley non-specificity GH (Eq. 2.87), aggregate uncertainty AU = max entropy over the "
+        "probabilities compatible with bel (Eq. 2.88) and the pignistic entropy H(BetP) (Eq. 2.89), in base 2 unless "
+        "params.base says \"e\"; the maximizing distribution of AU exactly. Measures of unnormalized m raise MassError."),
+}
+
+
+def build(topic: str) -> dict:
+    seed, builder, description = TOPICS[topic]
+    cases = sorted(builder(np.random.default_rng(seed)), key=lambda case: case["id"])
+    return {"format": FORMAT, "topic": topic, "description": description, "generator": GENERATOR, "seed": seed,
+            "cases": cases}
+
+
+def render(doc: dict) -> str:
+    return dumps(doc) + "\n"
+
+
+def generate() -> dict[str, str]:
+    """{file name: file text} for every topic."""
+    return {f"{topic}.json": render(build(topic)) for topic in TOPICS}
+
+
+def check(directory: Path = VECTORS) -> list[str]:
+    """Problems found comparing freshly generated vectors with the files in ``directory`` (empty: none)."""
+    problems = []
+    for name, text in generate().items():
+        path = directory / name
+        if not path.exists():
+            problems.append(f"{path} is missing")
+        elif path.read_text(encoding="utf-8") != text:
+            problems.append(f"{path} differs from what {GENERATOR} generates")
+    expected = {f"{t}.json" for t in TOPICS}
+    for path in sorted(directory.glob("*.json")):
+        if path.name not in expected:
+            problems.append(f"{path} is not generated by {GENERATOR}")
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--check", action="store_true", help="regenerate in memory and exit 1 if the committed files differ")
+    parser.add_argument("--out", type=Path, default=VECTORS, help="directory of the vector files (default tests/vectors)")
+    args = parser.parse_args(argv)
+    if args.check:
+        problems = check(args.out)
+        for p in problems:
+            print(p, file=sys.stderr)
+        if problems:
+            print(f"run `python {GENERATOR}` to regenerate", file=sys.stderr)
+            return 1
+        print(f"{len(TOPICS)} vector files in {args.out} are up to date")
+        return 0
+    args.out.mkdir(parents=True, exist_ok=True)
+    total = 0
+    for name, text in generate().items():
+        (args.out / name).write_text(text, encoding="utf-8")
+        n_cases = text.count('"id": ')
+        total += n_cases
+        print(f"{args.out / name}: {n_cases} cases, {len(text.encode()) / 1024:.0f} KiB")
+    print(f"{total} cases")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
