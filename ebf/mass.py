@@ -92,10 +92,32 @@ def aggregate(masks: np.ndarray, values: np.ndarray, n: int, exact: bool) -> tup
     masks = np.asarray(masks)
     if masks.size == 0:
         return masks.astype(mask_dtype(n)), values
-    order = np.argsort(masks, kind="stable")
-    sm, sv = masks[order], values[order]
+    sm, order = _stable_sort(masks)
+    sv = values[order]
     starts = np.flatnonzero(np.concatenate(([True], sm[1:] != sm[:-1])))
     return sm[starts], np.add.reduceat(sv, starts)
+
+
+def _stable_sort(masks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(masks[order], order)`` with ``order = np.argsort(masks, kind="stable")``.
+
+    numpy's stable sort of int64 is a timsort, several times slower than its (SIMD, unstable)
+    default sort. When mask and position fit together in 63 bits, each entry is packed into the
+    distinct key ``mask << p | position``: sorting the keys orders equal masks by position, which
+    is exactly the stable order, so the same permutation (and hence the same sums) results.
+    """
+    if masks.dtype == np.int64 and masks.size > 1:
+        lo, hi = int(masks.min()), int(masks.max())
+        pos_bits = (masks.size - 1).bit_length()
+        if lo >= 0 and hi.bit_length() + pos_bits <= 63:
+            keys = masks << pos_bits
+            keys |= np.arange(masks.size, dtype=np.int64)
+            keys.sort()
+            order = keys & ((1 << pos_bits) - 1)
+            keys >>= pos_bits
+            return keys, order
+    order = np.argsort(masks, kind="stable")
+    return masks[order], order
 
 
 class MassFunction(Mapping):
@@ -149,21 +171,28 @@ class MassFunction(Mapping):
         self._set(frame, masks, values, exact, normalize=normalize, check_sum=True)
 
     # -- construction ----------------------------------------------------
-    def _set(self, frame: Frame, masks: np.ndarray, values: np.ndarray, exact: bool, *, normalize: bool, check_sum: bool) -> None:
+    def _set(self, frame: Frame, masks: np.ndarray, values: np.ndarray, exact: bool, *, normalize: bool, check_sum: bool,
+             unique: bool = False) -> None:
+        # ``unique``: the caller guarantees sorted, duplicate-free masks (e.g. the indices of a dense
+        # vector), so the argsort in aggregate() — a full 2^n sort for dense results — is skipped.
         if masks.size:
-            masks, values = aggregate(masks, values, frame.n, exact)
+            if not unique:
+                masks, values = aggregate(masks, values, frame.n, exact)
             keep = values != 0
-            masks, values = masks[keep], values[keep]
+            if not keep.all():
+                masks, values = masks[keep], values[keep]
         if normalize:
+            # Masks are sorted and unique here, so ∅ (mask 0) can only be the first entry: slicing
+            # it off avoids two boolean gathers of 2^n entries for dense results.
+            start = 1 if masks.size and masks[0] == 0 else 0
             # sum the non-empty masses directly: 1 − m(∅) would cancel catastrophically under high conflict
-            nonempty_total = _sum(values[masks != 0], exact)
+            nonempty_total = _sum(values[start:], exact)
             if nonempty_total <= 0:
                 raise TotalConflictError(
                     "cannot normalize: all mass is on the empty set (or there is none); "
                     "the evidence is flatly contradictory — keep it unnormalized"
                 )
-            keep = masks != 0
-            masks, values = masks[keep], values[keep] / nonempty_total
+            masks, values = masks[start:], values[start:] / nonempty_total
         elif check_sum:
             total = _sum(values, exact)
             if (exact and total != 1) or (not exact and abs(total - 1.0) > SUM_TOL):
@@ -176,14 +205,44 @@ class MassFunction(Mapping):
 
     @classmethod
     def _from_arrays(cls, frame: Frame, masks: np.ndarray, values: np.ndarray, exact: bool, *, normalize: bool = False,
-                     check_sum: bool = False) -> "MassFunction":
-        """Trusted constructor for internal use: arrays may contain duplicates and zeros."""
+                     check_sum: bool = False, unique: bool = False) -> "MassFunction":
+        """Trusted constructor for internal use: arrays may contain duplicates and zeros
+        (unless ``unique``: then the masks must already be sorted and duplicate-free)."""
         self = object.__new__(cls)
         masks = np.asarray(masks)
         if masks.dtype != mask_dtype(frame.n):
             masks = masks.astype(mask_dtype(frame.n))
-        self._set(frame, masks, np.asarray(values), exact, normalize=normalize, check_sum=check_sum)
+        self._set(frame, masks, np.asarray(values), exact, normalize=normalize, check_sum=check_sum, unique=unique)
         return self
+
+    @classmethod
+    def _from_dense_m(cls, frame: Frame, m: np.ndarray, exact: bool, *, normalize: bool = False, check_sum: bool = False,
+                      atol: float = ZERO_TOL, representation: str = "m") -> "MassFunction":
+        """Trusted constructor from a dense mass vector ``m`` (float64 or object) that the caller
+        hands over: the result may keep views of it, so it must not be modified afterwards.
+
+        Float entries with |m| <= ``atol`` are dropped as rounding noise; negative ones left raise.
+        """
+        size = m.shape[0]
+        if exact:
+            nonzero = m != 0
+        else:
+            # |m| > atol without the 2^n temporary of np.abs
+            nonzero = m > atol
+            nonzero |= m < -atol
+        count = int(np.count_nonzero(nonzero))
+        dtype = mask_dtype(frame.n)
+        # Dense results usually have every entry non-zero, or all but m(∅) after normalization:
+        # then the masks are a plain range and the masses a view, with no 2^n index/gather pass.
+        if count == size:
+            masks, values = np.arange(size, dtype=dtype), m
+        elif count == size - 1 and not nonzero[0]:
+            masks, values = np.arange(1, size, dtype=dtype), m[1:]
+        else:
+            idx = np.flatnonzero(nonzero)
+            masks, values = idx.astype(dtype, copy=False), m[idx]
+        _check_values(values, exact, where=f" (from the {representation} vector)")
+        return cls._from_arrays(frame, masks, values, exact, normalize=normalize, check_sum=check_sum, unique=True)
 
     @classmethod
     def from_arrays(cls, frame: Frame | str | Iterable, masks, masses, *, normalize: bool = False) -> "MassFunction":
@@ -203,7 +262,9 @@ class MassFunction(Mapping):
         masses = np.asarray(masses)
         if masks.shape != masses.shape or masks.ndim != 1:
             raise MassError(f"masks and masses must be 1-d arrays of equal length, got shapes {masks.shape} and {masses.shape}")
-        exact = masses.dtype == object and all(_is_exact_number(v) for v in masses)
+        # ints and Fractions are exact, as in __init__
+        exact = (masses.dtype == object and all(_is_exact_number(v) for v in masses)) or (
+            masses.size > 0 and np.issubdtype(masses.dtype, np.integer))
         values = _coerce(list(masses), True) if exact else masses.astype(np.float64)
         _check_values(values, exact)
         self = object.__new__(cls)
@@ -233,11 +294,10 @@ class MassFunction(Mapping):
         T.check_dense_size(frame.n, exact)
         if not exact and not np.all(np.isfinite(vec)):
             raise MassError(f"the {representation} vector contains NaN or inf; every entry must be finite")
+        # vec is a private copy (astype / np.array above always copy), so it may be transformed in place
         m = _dense_to_m(vec, frame.n, representation, exact)
-        idx = np.flatnonzero(m) if exact else np.flatnonzero(np.abs(m) > atol)
-        values = m[idx]
-        _check_values(values, exact, where=f" (from the {representation} vector)")
-        return cls._from_arrays(frame, idx.astype(mask_dtype(frame.n)), values, exact, normalize=normalize, check_sum=not normalize)
+        return cls._from_dense_m(frame, m, exact, normalize=normalize, check_sum=not normalize, atol=atol,
+                                 representation=representation)
 
     # -- the classes of Sect. 2.1.5 ---------------------------------------
     @classmethod
@@ -456,8 +516,14 @@ class MassFunction(Mapping):
         """
         n = self._frame.n
         v = T.dense_zeros(n, self._exact)
-        if self._masks.size:
-            v[self._masks.astype(np.int64)] = self._values
+        masks = self._masks
+        if masks.size:
+            lo, hi = int(masks[0]), int(masks[-1])
+            if hi - lo + 1 == masks.size:
+                # sorted unique masks spanning a range without gaps: one block copy, no scatter
+                v[lo:hi + 1] = self._values
+            else:
+                v[masks.astype(np.int64, copy=False)] = self._values
         return _m_to_dense(v, n, representation, self._exact)
 
     # -- representations for one set, by their definitions ----------------------
@@ -533,7 +599,9 @@ class MassFunction(Mapping):
 
         Raises :class:`TotalConflictError` if m(∅) = 1.
         """
-        return MassFunction._from_arrays(self._frame, self._masks.copy(), self._values.copy(), self._exact, normalize=True)
+        # own masks are sorted and unique: no re-aggregation needed
+        return MassFunction._from_arrays(self._frame, self._masks.copy(), self._values.copy(), self._exact, normalize=True,
+                                         unique=True)
 
     @property
     def is_categorical(self) -> bool:
@@ -612,18 +680,19 @@ def _check_representation(name: str) -> None:
 
 
 def _m_to_dense(m: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:
+    """Dense ``representation`` from a dense mass vector ``m``, which is consumed (overwritten)."""
     _check_representation(representation)
     if representation == "m":
         return m
     if representation == "q":
-        return T.superset_zeta(m)
+        return T._butterfly_inplace(m, superset=True, op="+")
     if representation == "w":
-        return dense_weights(T.superset_zeta(m))
-    b = T.subset_zeta(m)
+        return dense_weights(T._butterfly_inplace(m, superset=True, op="+"))
+    b = T._butterfly_inplace(m, superset=False, op="+")
     if representation == "b":
         return b
     if representation == "bel":
-        return b - m[0]
+        return b - b[0]  # b(∅) = m(∅); m itself has been overwritten by b
     pl = b[-1] - b[T.complement_index(n)]
     return pl
 
@@ -651,16 +720,17 @@ def weights_to_commonalities(w: np.ndarray) -> np.ndarray:
 
 
 def _dense_to_m(v: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:
+    """Dense mass vector from a dense ``representation`` ``v``, which may be consumed (overwritten)."""
     _check_representation(representation)
     one = Fraction(1) if exact else 1.0
     if representation == "m":
         return v
     if representation == "q":
-        return T.superset_mobius(v)
+        return T._butterfly_inplace(v, superset=True, op="-")
     if representation == "w":
-        return T.superset_mobius(weights_to_commonalities(v))
+        return T._butterfly_inplace(weights_to_commonalities(v), superset=True, op="-")
     if representation == "b":
-        return T.subset_mobius(v)
+        return T._butterfly_inplace(v, superset=False, op="-")
     if representation == "bel":
         return T.subset_mobius(v + (one - v[-1]))  # b = bel + m(∅), m(∅) = 1 − bel(Θ)
     # pl: b(Ā) = b(Θ) − pl(A) with b(Θ) = 1

@@ -82,18 +82,37 @@ def _dense_is_cheaper(ms: tuple[MassFunction, ...]) -> bool:
 
 
 def _result(ms, masks, vals, exact, normalize=False) -> MassFunction:
-    return MassFunction._from_arrays(ms[0].frame, masks, vals, exact, normalize=normalize)
+    # every caller passes masks that went through aggregate() (sorted, unique), so the
+    # constructor need not sort them again
+    return MassFunction._from_arrays(ms[0].frame, masks, vals, exact, normalize=normalize, unique=True)
 
 
 def _dense_product(ms, representation: str) -> np.ndarray:
+    # to_dense() returns a fresh vector each time, so the product accumulates in place
+    # (same values as prod * other, one 2^n temporary fewer)
     prod = ms[0].to_dense(representation)
     for m in ms[1:]:
-        prod = prod * m.to_dense(representation)
+        prod *= m.to_dense(representation)
     return prod
 
 
 def _from_dense(ms, vector, exact, normalize=False) -> MassFunction:
-    return MassFunction.from_dense(ms[0].frame, vector, normalize=normalize)
+    """The result of a dense rule from its mass vector, which was computed here and is handed over.
+
+    Same checks and result as ``MassFunction.from_dense`` (masses sum to 1 unless ``normalize``),
+    without its defensive copy of the 2^n vector.
+    """
+    if exact:
+        # re-coerce every entry to Fraction, as from_dense does (cheap next to the exact transforms)
+        vector = np.array([Fraction(v) for v in vector], dtype=object)
+    elif not np.isfinite(vector).all():
+        raise MassError("the m vector contains NaN or inf; every entry must be finite")
+    return MassFunction._from_dense_m(ms[0].frame, vector, exact, normalize=normalize, check_sum=not normalize)
+
+
+def _superset_mobius(q: np.ndarray) -> np.ndarray:
+    """q → m (Eq. 2.18) in place on a commonality vector built here (saves a 2^n copy)."""
+    return T._butterfly_inplace(q, superset=True, op="-")
 
 
 # -- conjunctive rule (2.39, 2.40) ---------------------------------------------------------
@@ -115,7 +134,7 @@ def conjunctive_by_commonalities(m1: MassFunction, m2: MassFunction, *more: Mass
     """
     ms, exact = _common((m1, m2) + more)
     q = _dense_product(ms, "q")
-    return _from_dense(ms, T.superset_mobius(q), exact)
+    return _from_dense(ms, _superset_mobius(q), exact)
 
 
 def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
@@ -178,7 +197,7 @@ def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFun
         raise _total_conflict()
     q = q / inv_eta
     q[0] = Fraction(1) if exact else 1.0
-    return _from_dense(ms, T.superset_mobius(q), exact)
+    return _from_dense(ms, _superset_mobius(q), exact)
 
 
 def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
@@ -202,7 +221,20 @@ def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
     >>> dempster(MassFunction(F, {"a": 0.99, "b": 0.01}), MassFunction(F, {"c": 0.99, "b": 0.01}))["b"]
     1.0
     """
-    return _normalized(conjunctive(m1, m2, *more))
+    ms = (m1, m2) + more
+    _common(ms)
+    if not _dense_is_cheaper(ms):
+        return _normalized(conjunctive_by_masses(*ms))
+    # Dense: the conjunctive combination in commonality form (Eq. 2.40), normalized while still a
+    # vector. This yields exactly conjunctive(...).normalize() — the same masses dropped as
+    # rounding noise, the same sum of the non-empty masses as divisor — without building the
+    # intermediate 2^n-focal-set mass function and copying it again to normalize.
+    ms, exact = _common(ms)
+    m = _superset_mobius(_dense_product(ms, "q"))
+    try:
+        return _from_dense(ms, m, exact, normalize=True)
+    except TotalConflictError:
+        raise _total_conflict() from None
 
 
 # -- weight of conflict (2.33–2.34) --------------------------------------------------------------
@@ -218,8 +250,10 @@ def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: floa
     0 without empty intersections, ``inf`` for flatly contradictory inputs; additive,
     Con(m1..m_{n+1}) = Con(m1..mn) + Con(m1⊕…⊕mn, m_{n+1}) (Eq. 2.34).
     """
-    k = conflict_mass(m1, m2, *more)
-    if k >= 1:
+    joint = conjunctive(m1, m2, *more)
+    k = joint[0]
+    # flat contradiction: no non-empty focal set survives (for floats, K itself may round to 1 − 1e-16)
+    if k >= 1 or not np.any(joint.masks != 0):
         return math.inf
     value = -math.log(1 - k) if isinstance(k, float) else -math.log(Fraction(1) - k)
     value = value + 0.0  # -0.0 -> 0.0
@@ -239,7 +273,7 @@ def disjunctive_by_implicabilities(m1: MassFunction, m2: MassFunction, *more: Ma
     """Disjunctive rule as a product of implicabilities, b(A) = b1(A) b2(A) (Eq. 2.42)."""
     ms, exact = _common((m1, m2) + more)
     b = _dense_product(ms, "b")
-    return _from_dense(ms, T.subset_mobius(b), exact)
+    return _from_dense(ms, T._butterfly_inplace(b, superset=False, op="-"), exact)
 
 
 def disjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
@@ -322,7 +356,7 @@ def cautious_by_weights(m1: MassFunction, m2: MassFunction, *more: MassFunction)
     for other in ws[1:]:
         w = np.minimum(w, other) if not exact else np.array([min(a, b) for a, b in zip(w, other)], dtype=object)
     q = weights_to_commonalities(w)
-    return _from_dense(ms, T.superset_mobius(q), exact)
+    return _from_dense(ms, _superset_mobius(q), exact)
 
 
 def cautious_by_simple_functions(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
