@@ -13,3 +13,9 @@ from .uncertainty import *  # noqa
 from .discounting import *  # noqa
 from .distance import *  # noqa
 from .sampling import *  # noqa
+# Chapter 4: evidential grid maps, sonar models, motion model, evidential FastSLAM
+from . import gridmap, sonar, motion, slam  # noqa: E402,F401
+from .gridmap import GridSpec, vacuous_map, combine_cells, normalized_cells, pignistic_occupancy, map_to_rgb  # noqa: E402,F401
+from .sonar import SonarModel, importance_weight, inverse_model, sonar_cones  # noqa: E402,F401
+from .motion import MotionModel, motion_g, sample_motion  # noqa: E402,F401
+from .slam import EvidentialFastSLAM, run_slam, map_accuracy, position_errors  # noqa: E402,F401
