@@ -195,6 +195,8 @@ class GBT:
         focal sets are the 2^u subsets of the u "uncertain" elements (Kronecker product, no
         loop over sets); u must allow a dense vector.
         """
+        if self.normalize:
+            _ = self.eta  # raises TotalConflictError (naming normalize=False) if every likelihood is 0
         lik = self.likelihoods
         n = self.frame.n
         sure = np.array([l == 1 for l in lik], dtype=bool)
@@ -271,10 +273,13 @@ def gbt_posterior(prior: MassFunction, likelihoods, *more, normalize: bool = Tru
     post = T.superset_mobius(q_prior * qg)
     if not normalize:
         return MassFunction.from_dense(prior.frame, post)
-    try:
-        return MassFunction.from_dense(prior.frame, post, normalize=True)
-    except TotalConflictError:
+    # normalize before from_dense, which drops |m| <= 1e-12 as rounding noise: small likelihoods
+    # give small unnormalized masses that are not noise
+    post[0] = Fraction(0) if exact else 0.0
+    total = post.sum()
+    if total <= 0:
         raise TotalConflictError(
             "the observation is impossible under every focal set of the prior (total conflict); "
             "use normalize=False to keep the conflict on ∅"
-        ) from None
+        )
+    return MassFunction.from_dense(prior.frame, post / total, normalize=True)

@@ -255,7 +255,13 @@ def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: floa
     # flat contradiction: no non-empty focal set survives (for floats, K itself may round to 1 − 1e-16)
     if k >= 1 or not np.any(joint.masks != 0):
         return math.inf
-    value = -math.log(1 - k) if isinstance(k, float) else -math.log(Fraction(1) - k)
+    if k < 0.5:  # log1p keeps small conflicts accurate (log(1 − K) would round 1 − K first)
+        value = -math.log1p(-float(k))
+    elif isinstance(k, float):
+        value = -math.log(1 - k)
+    else:  # log of numerator and denominator: exact 1 − K may be far below the float range
+        rest = Fraction(1) - k
+        value = math.log(rest.denominator) - math.log(rest.numerator)
     value = value + 0.0  # -0.0 -> 0.0
     return value / math.log(base) if base is not None else value
 

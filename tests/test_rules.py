@@ -1,0 +1,339 @@
+"""Combination rules (Sect. 2.2, Eq. 2.30–2.47): algebraic laws, mass form = product form, hand values."""
+
+import math
+from fractions import Fraction as Fr
+from functools import reduce
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings, strategies as st
+
+import ebf
+from ebf import Frame, MassFunction, TotalConflictError
+from ebf import rules as R
+from strategies import NORMALIZED_KINDS, conflicting_pairs, frames, mass_function_lists, mass_functions
+
+ASSOCIATIVE = {
+    "conjunctive": ebf.conjunctive,
+    "dempster": ebf.dempster,
+    "disjunctive": ebf.disjunctive,
+    "cautious": ebf.cautious,
+}
+ALL_RULES = dict(ASSOCIATIVE, yager=ebf.yager, dubois_prade=ebf.dubois_prade)
+
+
+def same(a: MassFunction, b: MassFunction, atol: float = 1e-9) -> bool:
+    """Exact equality for exact mass functions, closeness for floats."""
+    if a.exact and b.exact:
+        return a == b
+    return a.isclose(b, atol=atol)
+
+
+def inputs_for(rule: str, count: int, **kw):
+    if rule == "cautious":
+        return mass_function_lists(count, kind="nondogmatic", **kw)
+    if rule == "dubois_prade":
+        return mass_function_lists(count, kinds=NORMALIZED_KINDS, **kw)
+    return mass_function_lists(count, **kw)
+
+
+def no_total_conflict(*ms) -> bool:
+    return ebf.conjunctive(*ms)[0] != 1
+
+
+# -- algebraic laws --------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("rule", sorted(ALL_RULES))
+@settings(max_examples=30)
+@given(data=st.data())
+def test_commutative(rule, data):
+    m1, m2 = data.draw(inputs_for(rule, 2))
+    if rule == "dempster":
+        assume(no_total_conflict(m1, m2))
+    f = ALL_RULES[rule]
+    assert same(f(m1, m2), f(m2, m1))
+
+
+@pytest.mark.parametrize("rule", sorted(ASSOCIATIVE))
+@settings(max_examples=30)
+@given(data=st.data())
+def test_associative_and_n_ary_equals_folding(rule, data):
+    m1, m2, m3 = data.draw(inputs_for(rule, 3, max_size=4))
+    if rule == "dempster":
+        assume(no_total_conflict(m1, m2, m3))
+    f = ASSOCIATIVE[rule]
+    left, right = f(f(m1, m2), m3), f(m1, f(m2, m3))
+    assert same(left, right)
+    assert same(f(m1, m2, m3), left)
+    assert same(ebf.combine([m1, m2, m3], rule), left)
+    assert same(reduce(f, [m1, m2, m3]), left)
+
+
+@settings(max_examples=40)
+@given(mass_functions())
+def test_vacuous_is_neutral_for_conjunctive_and_dempster(m):
+    vac = MassFunction.vacuous(m.frame, exact=m.exact)
+    assert same(ebf.conjunctive(m, vac), m, 1e-12) and same(ebf.conjunctive(vac, m), m, 1e-12)
+    assert same(ebf.dempster(m, vac), m.normalize(), 1e-12)
+    assert same(ebf.disjunctive(m, vac), vac, 1e-12)  # Θ absorbs under ∪
+
+
+@settings(max_examples=40)
+@given(mass_functions(kind="nondogmatic"))
+def test_cautious_is_idempotent(m):
+    assert same(ebf.cautious(m, m), m)
+    assert same(ebf.cautious(m, m, m), m)
+    # the vacuous function (all weights 1) is neutral exactly for separable m, all w(A) <= 1
+    vac = MassFunction.vacuous(m.frame, exact=m.exact)
+    separable = bool(np.all(m.to_dense("w").astype(float) <= 1 + 1e-12))
+    assert same(ebf.cautious(m, vac), m) == separable
+
+
+def test_vacuous_is_not_neutral_for_cautious_on_a_non_separable_function():
+    """m = {a, b, ab: 1/3 each}: q(a) = q(b) = 2/3, q(ab) = 1/3, so w(a) = w(b) = 1/2 and
+    w(∅) = q(a) q(b) / (q(∅) q(ab)) = 4/3 > 1. With the vacuous function min(4/3, 1) = 1, leaving
+    a^{1/2} ⊙ b^{1/2} = {∅, a, b, ab: 1/4 each}."""
+    F = Frame("ab")
+    m = MassFunction(F, {"a": Fr(1, 3), "b": Fr(1, 3), "ab": Fr(1, 3)})
+    assert list(m.to_dense("w")) == [Fr(4, 3), Fr(1, 2), Fr(1, 2), 1]
+    quarter = Fr(1, 4)
+    assert ebf.cautious(m, MassFunction.vacuous(F)) == MassFunction(F, {"": quarter, "a": quarter, "b": quarter, "ab": quarter})
+
+
+# -- mass form = product form -------------------------------------------------------------------------
+
+PAIRS = {
+    "conjunctive": (ebf.conjunctive, R.conjunctive_by_masses, R.conjunctive_by_commonalities),
+    "dempster": (ebf.dempster, R.dempster_by_masses, R.dempster_by_commonalities),
+    "disjunctive": (ebf.disjunctive, R.disjunctive_by_masses, R.disjunctive_by_implicabilities),
+    "cautious": (ebf.cautious, R.cautious_by_weights, R.cautious_by_simple_functions),
+}
+
+
+@pytest.mark.parametrize("rule", sorted(PAIRS))
+@settings(max_examples=40)
+@given(data=st.data())
+def test_mass_form_equals_product_form(rule, data):
+    count = data.draw(st.sampled_from([2, 3]))
+    ms = data.draw(inputs_for(rule, count, max_size=5))
+    if rule == "dempster":
+        assume(no_total_conflict(*ms))
+    public, by_def, by_product = PAIRS[rule]
+    a, b, c = public(*ms), by_def(*ms), by_product(*ms)
+    assert a.exact == b.exact == c.exact == all(m.exact for m in ms)
+    assert same(b, c) and same(a, b) and same(a, c)
+
+
+@pytest.mark.parametrize("rule", ["conjunctive", "dempster", "disjunctive"])
+def test_public_rule_takes_the_dense_path_for_many_focal_sets(rule):
+    """With every subset focal the product form is cheaper; it must still equal the mass form."""
+    F = Frame("abcde")
+    rng = np.random.default_rng(7)
+    ms = []
+    for _ in range(2):
+        w = rng.integers(1, 50, size=1 << F.n)
+        w[0] = 0
+        ms.append(MassFunction(F, {A: Fr(int(x), int(w.sum())) for A, x in enumerate(w)}))
+    assert R._dense_is_cheaper(tuple(ms))
+    public, by_def, by_product = PAIRS[rule]
+    assert public(*ms) == by_def(*ms) == by_product(*ms)
+    floats = [m.to_float() for m in ms]
+    assert public(*floats).isclose(by_def(*floats), atol=1e-12)
+
+
+@settings(max_examples=40)
+@given(conflicting_pairs())
+def test_highly_conflicting_evidence_product_form_stays_accurate(pair):
+    m1, m2 = pair
+    k = ebf.conflict_mass(m1, m2)
+    assert 0 < 1 - k <= Fr(1, 20) + 1e-12  # only the ε on Θ survives
+    a, b = R.dempster_by_masses(m1, m2), R.dempster_by_commonalities(m1, m2)
+    assert same(a, b, atol=1e-8)
+    assert same(a, m2.normalize(), atol=1e-8)  # Θ ∩ C = C: the survivor is m2 itself
+
+
+@settings(max_examples=30)
+@given(conflicting_pairs(total=True))
+def test_flat_contradiction(pair):
+    m1, m2 = pair
+    assert ebf.conflict(m1, m2) == math.inf
+    assert same(ebf.conjunctive(m1, m2), MassFunction(m1.frame, {0: 1 if m1.exact else 1.0}), 1e-12)
+    for f in (ebf.dempster, R.dempster_by_masses, R.dempster_by_commonalities):
+        with pytest.raises(TotalConflictError, match="conjunctive"):
+            f(m1, m2)
+    assert ebf.yager(m1, m2).is_vacuous  # all conflict goes to Θ
+
+
+# -- normalization constant and weight of conflict -------------------------------------------------
+
+@settings(max_examples=40)
+@given(mass_function_lists(2, kinds=NORMALIZED_KINDS))
+def test_eta_of_commonality_form_eq_2_38_equals_eq_2_32(ms):
+    m1, m2 = ms
+    q = m1.to_dense("q") * m2.to_dense("q")
+    size = 1 << m1.frame.n
+    inv_eta = sum(((-1) ** (bin(B).count("1") + 1) * q[B] for B in range(1, size)), Fr(0) if m1.exact else 0.0)
+    k = ebf.conflict_mass(m1, m2)
+    pairs = sum((v1 * v2 for B, v1 in m1.to_dict().items() for C, v2 in m2.to_dict().items() if B & C == 0),
+                Fr(0) if m1.exact else 0.0)
+    if m1.exact:
+        assert inv_eta == 1 - k and k == pairs
+    else:
+        assert math.isclose(inv_eta, 1 - k, abs_tol=1e-12) and math.isclose(k, pairs, abs_tol=1e-12)
+    if k != 1:  # q_{1⊕2}(A) = η q1(A) q2(A), A ≠ ∅ (2.36)
+        qd = ebf.dempster(m1, m2).to_dense("q")
+        assert np.allclose(qd[1:].astype(float), (q[1:] / inv_eta).astype(float), atol=1e-12)
+
+
+@settings(max_examples=40)
+@given(mass_function_lists(3, kinds=NORMALIZED_KINDS, max_size=4))
+def test_weight_of_conflict_is_additive_eq_2_34(ms):
+    m1, m2, m3 = ms
+    assume(no_total_conflict(m1, m2, m3))
+    lhs = ebf.conflict(m1, m2, m3)
+    rhs = ebf.conflict(m1, m2) + ebf.conflict(ebf.dempster(m1, m2), m3)
+    assert math.isclose(lhs, rhs, rel_tol=1e-9, abs_tol=1e-12)
+    k = ebf.conflict_mass(m1, m2)
+    assert math.isclose(ebf.conflict(m1, m2), -math.log(1 - k), abs_tol=1e-12)
+    assert math.isclose(ebf.conflict(m1, m2, base=2), -math.log2(1 - k), abs_tol=1e-12)
+    assert ebf.conflict(m1, m2) >= 0
+
+
+# -- Yager and Dubois–Prade -----------------------------------------------------------------------
+
+@settings(max_examples=40)
+@given(st.data())
+def test_yager_equals_dubois_prade_on_two_element_frames(data):
+    F = data.draw(frames(2, 2))
+    exact = data.draw(st.booleans())
+    ms = [data.draw(mass_functions(F, exact=exact, kinds=NORMALIZED_KINDS)) for _ in range(2)]
+    assert same(ebf.yager(*ms), ebf.dubois_prade(*ms), 1e-12)
+
+
+@settings(max_examples=30)
+@given(mass_function_lists(3, kinds=NORMALIZED_KINDS, max_size=4))
+def test_yager_and_dubois_prade_n_ary_definitions(ms):
+    conj = ebf.conjunctive(*ms)
+    y = ebf.yager(*ms)
+    full = conj.frame.full
+    for A in range(1, full + 1):
+        expected = conj[A] + (conj[0] if A == full else 0)
+        assert y[A] == expected if y.exact else math.isclose(y[A], expected, abs_tol=1e-12)
+    assert y.is_normalized
+    # Dubois–Prade: each triple gives its product to the joint intersection, or the union if that is empty
+    dp = ebf.dubois_prade(*ms)
+    expected = {}
+    for B, v1 in ms[0].to_dict().items():
+        for C, v2 in ms[1].to_dict().items():
+            for D, v3 in ms[2].to_dict().items():
+                target = (B & C & D) or (B | C | D)
+                expected[target] = expected.get(target, 0) + v1 * v2 * v3
+    for A in range(full + 1):
+        if dp.exact:
+            assert dp[A] == expected.get(A, 0)
+        else:
+            assert math.isclose(dp[A], expected.get(A, 0.0), abs_tol=1e-12)
+
+
+# -- hand-computed cases ---------------------------------------------------------------------------
+
+def test_zadeh_example():
+    F = Frame("abc")
+    m1 = MassFunction(F, {"a": Fr(99, 100), "b": Fr(1, 100)})
+    m2 = MassFunction(F, {"c": Fr(99, 100), "b": Fr(1, 100)})
+    assert ebf.dempster(m1, m2) == MassFunction(F, {"b": 1})
+    conj = ebf.conjunctive(m1, m2)
+    assert conj == MassFunction(F, {"": Fr(9999, 10000), "b": Fr(1, 10000)})
+    assert ebf.yager(m1, m2) == MassFunction(F, {"abc": Fr(9999, 10000), "b": Fr(1, 10000)})
+    # Dubois–Prade: a∩c -> ac (99²), a∩b -> ab, b∩c -> bc (99 each), b∩b -> b
+    assert ebf.dubois_prade(m1, m2) == MassFunction(
+        F, {"ac": Fr(9801, 10000), "ab": Fr(99, 10000), "bc": Fr(99, 10000), "b": Fr(1, 10000)})
+    fl = ebf.dempster(m1.to_float(), m2.to_float())
+    assert fl["b"] == 1.0 and len(fl) == 1
+    assert math.isclose(ebf.conflict(m1, m2), math.log(10000))
+
+
+def test_hand_computed_rules_on_one_pair():
+    """m1 = {a: 1/2, bc: 1/4, abc: 1/4}, m2 = {b: 1/2, ab: 1/4, abc: 1/4}.
+
+    Intersections (product): a∩b=∅ 1/4, a∩ab=a 1/8, a∩abc=a 1/8, bc∩b=b 1/8, bc∩ab=b 1/16,
+    bc∩abc=bc 1/16, abc∩b=b 1/8, abc∩ab=ab 1/16, abc∩abc=abc 1/16.
+    conjunctive: ∅ 1/4, a 1/4, b 5/16, bc 1/16, ab 1/16, abc 1/16; K = 1/4.
+    Dempster: divide the rest by 3/4: a 1/3, b 5/12, bc 1/12, ab 1/12, abc 1/12.
+    Yager: ∅'s 1/4 to Θ: abc 5/16.  Dubois–Prade: the pair (a, b) gives 1/4 to ab: ab 5/16.
+    Unions: ab 1/4 + 1/8, abc 1/8 + 1/16 + 1/16 + 1/4, bc 1/8: disjunctive ab 3/8, bc 1/8, abc 1/2.
+    """
+    F = Frame("abc")
+    m1 = MassFunction(F, {"a": Fr(1, 2), "bc": Fr(1, 4), "abc": Fr(1, 4)})
+    m2 = MassFunction(F, {"b": Fr(1, 2), "ab": Fr(1, 4), "abc": Fr(1, 4)})
+    conj = {"": Fr(1, 4), "a": Fr(1, 4), "b": Fr(5, 16), "bc": Fr(1, 16), "ab": Fr(1, 16), "abc": Fr(1, 16)}
+    assert ebf.conjunctive(m1, m2) == MassFunction(F, conj)
+    assert ebf.conflict_mass(m1, m2) == Fr(1, 4)
+    assert math.isclose(ebf.conflict(m1, m2), math.log(Fr(4, 3)))
+    assert ebf.dempster(m1, m2) == MassFunction(F, {"a": Fr(1, 3), "b": Fr(5, 12), "bc": Fr(1, 12), "ab": Fr(1, 12), "abc": Fr(1, 12)})
+    assert ebf.yager(m1, m2) == MassFunction(F, {"a": Fr(1, 4), "b": Fr(5, 16), "bc": Fr(1, 16), "ab": Fr(1, 16), "abc": Fr(5, 16)})
+    assert ebf.dubois_prade(m1, m2) == MassFunction(F, {"a": Fr(1, 4), "b": Fr(5, 16), "bc": Fr(1, 16), "ab": Fr(5, 16), "abc": Fr(1, 16)})
+    assert ebf.disjunctive(m1, m2) == MassFunction(F, {"ab": Fr(3, 8), "bc": Fr(1, 8), "abc": Fr(1, 2)})
+    for rule, fn in ALL_RULES.items():
+        if rule != "cautious":
+            assert fn(m1.to_float(), m2.to_float()).isclose(fn(m1, m2), atol=1e-15), rule
+
+
+def test_hand_computed_cautious():
+    """Simple functions a^{1/2} and ab^{1/3}: the weights differ on different sets, so the cautious
+    combination is their conjunctive one, a^{1/2} ⊙ ab^{1/3}: a 1/2·2/3 + 1/2·1/3 = 1/2, ab 1/2·2/3 = 1/3,
+    Θ 1/2·1/3 = 1/6. For a^{1/2} and a^{1/4} the minimum weight wins: the result is a^{1/4}, not the
+    conjunctive a^{1/8}."""
+    F = Frame("abc")
+    a2, ab3 = MassFunction.simple(F, "a", Fr(1, 2)), MassFunction.simple(F, "ab", Fr(1, 3))
+    expected = MassFunction(F, {"a": Fr(1, 2), "ab": Fr(1, 3), "abc": Fr(1, 6)})
+    assert ebf.cautious(a2, ab3) == expected == ebf.conjunctive(a2, ab3)
+    a4 = MassFunction.simple(F, "a", Fr(1, 4))
+    assert ebf.cautious(a2, a4) == a4
+    assert ebf.conjunctive(a2, a4) == MassFunction.simple(F, "a", Fr(1, 8))
+    assert R.cautious_by_simple_functions(a2, a4) == a4
+
+
+def test_non_separable_cautious_has_a_weight_above_one():
+    """A mass function with w(A) > 1 (not a combination of simple support functions)."""
+    F = Frame("ab")
+    m = MassFunction(F, {"a": Fr(1, 2), "b": Fr(1, 4), "ab": Fr(1, 4)})
+    w = m.to_dense("w")
+    # q: a 3/4, b 1/2, ab 1/4; w(a) = q(ab)/q(a) = 1/3, w(b) = 1/2, w(∅) = q(a)q(b)/(q(∅)q(ab)) = 3/2
+    assert list(w) == [Fr(3, 2), Fr(1, 3), Fr(1, 2), 1]
+    assert ebf.cautious(m, m) == m == R.cautious_by_simple_functions(m, m)
+
+
+def test_combine_dispatch():
+    F = Frame("ab")
+    m = MassFunction(F, {"a": Fr(1, 2), "ab": Fr(1, 2)})
+    assert ebf.combine([m]) is m
+    assert ebf.combine([m, m]) == ebf.dempster(m, m)
+    assert ebf.combine([m, m], "yager") == ebf.yager(m, m)
+    with pytest.raises(ebf.EBFError, match="unknown rule 'bogus'"):
+        ebf.combine([m, m], "bogus")
+    with pytest.raises(TypeError):
+        ebf.conjunctive(m, "not a mass function")
+
+
+def test_weight_of_conflict_beyond_the_float_range():
+    """Exact K = 1 − (2ε² − ε⁴) with ε = 10^-200: 1 − K underflows as a float, Con does not.
+
+    m1 = {a: 1 − ε, ab: ε}, m2 = {b: 1 − ε, ab: ε}; m1 ⊙ m2 ⊙ m1 ⊙ m2 keeps a non-empty set iff no copy
+    of m1 picked a or no copy of m2 picked b: probability 2ε² − ε⁴, so Con ≈ 400 ln 10 − ln 2."""
+    F = Frame("ab")
+    eps = Fr(1, 10**200)
+    m1, m2 = MassFunction(F, {"a": 1 - eps, "ab": eps}), MassFunction(F, {"b": 1 - eps, "ab": eps})
+    assert ebf.conflict_mass(m1, m2, m1, m2) == 1 - (2 * eps**2 - eps**4)
+    assert math.isclose(ebf.conflict(m1, m2, m1, m2), 400 * math.log(10) - math.log(2), rel_tol=1e-12)
+    assert ebf.conflict(m1, m1) == 0.0
+
+
+def test_mixed_exact_and_float_inputs_give_float_results():
+    F = Frame("abc")
+    exact = MassFunction(F, {"a": Fr(1, 2), "abc": Fr(1, 2)})
+    fl = MassFunction(F, {"ab": 0.25, "c": 0.25, "abc": 0.5})
+    for name, fn in ALL_RULES.items():
+        mixed = fn(exact, fl)
+        assert not mixed.exact, name
+        assert mixed.isclose(fn(exact.to_float(), fl), atol=1e-15), name
