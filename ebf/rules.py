@@ -391,7 +391,9 @@ def cautious(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
     """Denœux's cautious conjunctive rule (Eq. 2.45–2.47), for non-distinct evidence.
 
     Takes the minimum of the conjunctive weights. Commutative, associative and idempotent
-    (m ∧ m = m). Inputs must be non-dogmatic (m(Θ) > 0).
+    (m ∧ m = m). Inputs must be non-dogmatic (m(Θ) > 0). The result is unnormalized (the
+    conjunctive ⊙ of simple functions, Denœux 2008). The vacuous function is neutral only for
+    separable m (all w(A) ≤ 1): where some w(A) > 1, min(w(A), 1) = 1 discards that weight.
 
     Raises
     ------
