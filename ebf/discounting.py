@@ -13,7 +13,7 @@ __all__ = ["discount"]
 
 
 def discount(m: MassFunction, rate) -> MassFunction:
-    """Shafer's discounting with rate α ∈ [0, 1]: m^α(A) = (1 − α) m(A) for A ≠ Θ, m^α(Θ) = (1 − α) m(Θ) + α.
+    """Shafer's discounting (used in Eq. 4.34) with rate α ∈ [0, 1]: m^α(A) = (1 − α) m(A) for A ≠ Θ, m^α(Θ) = (1 − α) m(Θ) + α.
 
     α is the probability that the source is unreliable; α = 1 gives the vacuous function.
     Exact for an exact m and a rational α (int or Fraction).

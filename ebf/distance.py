@@ -12,7 +12,7 @@ __all__ = ["euclidean_distance"]
 
 
 def euclidean_distance(m1: MassFunction, m2: MassFunction) -> float:
-    """‖m1 − m2‖₂ over all subsets, i.e. the Euclidean distance of the two 2^n mass vectors.
+    """‖m1 − m2‖₂ over all subsets: the Euclidean distance of the two 2^n mass vectors (the error of Fig. 3.8).
 
     Computed on the union of the focal sets, so it never builds a 2^n vector.
     Chapter 3 reports the error of a sampled mass function against the exact one this way.

@@ -46,7 +46,7 @@ def mask_dtype(n: int) -> np.dtype:
 
 
 class Frame:
-    """A frame of discernment Θ: an ordered set of mutually exclusive labels.
+    """A frame of discernment Θ (Sect. 2.1): an ordered set of mutually exclusive labels.
 
     Parameters
     ----------

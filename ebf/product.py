@@ -23,7 +23,7 @@ __all__ = ["ProductFrame", "product_frame", "vacuous_extension", "marginalize", 
 
 
 class ProductFrame(Frame):
-    """The product Θ₁ × … × Θ_k of frames; labels are tuples, row-major bit order."""
+    """The product Θ₁ × … × Θ_k of frames (Sect. 2.3); labels are tuples, row-major bit order."""
 
     __slots__ = ("factors",)
 
@@ -57,7 +57,7 @@ class ProductFrame(Frame):
 
 
 def product_frame(*factors: Frame | str | Iterable) -> ProductFrame:
-    """Θ₁ × Θ₂ × … as a :class:`ProductFrame`."""
+    """Θ₁ × Θ₂ × … as a :class:`ProductFrame`, the joint frame of Sect. 2.3."""
     return ProductFrame(*factors)
 
 
@@ -106,7 +106,7 @@ def vacuous_extension(m: MassFunction, frame: ProductFrame, axes: int | Sequence
 
 
 def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
-    """Mask of the cylinder {x : x_axis ∈ A} (A extended by all other factors)."""
+    """Mask of the cylinder {x : x_axis ∈ A}, A extended by all other factors (the focal sets of Eq. 2.48–2.49)."""
     P = _as_product(frame)
     (a,) = P._axes(axis)
     factor = P.factors[a]
@@ -117,7 +117,7 @@ def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
 
 
 def rectangle(frame: ProductFrame, subsets: Sequence[SubsetLike]) -> int:
-    """Mask of A₁ × A₂ × … (one subset per factor); "A, B" in the thesis' notation."""
+    """Mask of A₁ × A₂ × … (one subset per factor); "A, B" in the notation of Sect. 2.3 (Eq. 2.50–2.51, 2.68)."""
     P = _as_product(frame)
     if len(subsets) != len(P.factors):
         raise SubsetError(f"a rectangle needs one subset per factor ({len(P.factors)}), got {len(subsets)}")

@@ -410,7 +410,7 @@ _RULES = {
 
 
 def combine(masses, rule: str = "dempster") -> MassFunction:
-    """Combine a sequence of mass functions with the named rule (n-ary; see the module docstring)."""
+    """Combine a sequence of mass functions with the named rule of Sect. 2.2 (n-ary; see the module docstring)."""
     ms = tuple(masses)
     try:
         fn = _RULES[rule]

@@ -12,7 +12,7 @@ __all__ = ["sample_focal_sets"]
 
 
 def sample_focal_sets(m: MassFunction, size: int, rng: np.random.Generator, *, as_masks: bool = False) -> np.ndarray:
-    """Draw ``size`` focal sets independently with probability m(A).
+    """Draw ``size`` focal sets independently with probability m(A): the sample representation of Sect. 3.4.
 
     Parameters
     ----------
