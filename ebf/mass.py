@@ -72,7 +72,7 @@ def _check_values(values: np.ndarray, exact: bool, where: str = "") -> None:
     if not exact:
         bad = ~np.isfinite(values)
         if bad.any():
-            raise MassError(f"mass {values[bad][0]!r}{where} is not a finite number; masses must be finite and in [0, 1]")
+            raise MassError(f"mass {float(values[bad][0])}{where} is not a finite number; masses must be finite and in [0, 1]")
     neg = values < 0
     if np.any(neg):
         raise MassError(f"mass {values[neg][0]}{where} is negative; masses must be >= 0")
@@ -732,7 +732,7 @@ def _dense_to_m(v: np.ndarray, n: int, representation: str, exact: bool) -> np.n
     if representation == "b":
         return T._butterfly_inplace(v, superset=False, op="-")
     if representation == "bel":
-        return T.subset_mobius(v + (one - v[-1]))  # b = bel + m(∅), m(∅) = 1 − bel(Θ)
+        return T._butterfly_inplace(v + (one - v[-1]), superset=False, op="-")  # b = bel + m(∅), m(∅) = 1 − bel(Θ)
     # pl: b(Ā) = b(Θ) − pl(A) with b(Θ) = 1
     b = one - v[T.complement_index(n)]
-    return T.subset_mobius(b)
+    return T._butterfly_inplace(b, superset=False, op="-")

@@ -16,7 +16,8 @@ half without element *i* into the half with it (subset) or the other way round
 the conjunctive weights of Eq. (2.46) without logarithms, exactly for Fractions.
 
 Every transform works on float arrays and on object arrays of ``fractions.Fraction``
-(exact), and returns a new array.
+(exact), and returns a new array. (Internally, :mod:`ebf.mass` and :mod:`ebf.rules` run
+the same passes in place on vectors they have just built, via ``_butterfly_inplace``.)
 """
 
 from __future__ import annotations
@@ -77,32 +78,69 @@ def _bits(v: np.ndarray) -> int:
     return n
 
 
-def _prepare(v: np.ndarray) -> tuple[np.ndarray, int]:
+def _prepare(v: np.ndarray) -> np.ndarray:
+    """A private, contiguous float64 (or object) copy of ``v`` that the passes may overwrite."""
     arr = np.asarray(v)
-    if arr.dtype == object:
-        out = arr.copy()
-    else:
-        out = arr.astype(np.float64, copy=True)
+    if arr.ndim != 1:
+        raise ValueError(f"a dense vector must be 1-d of length 2^n, got shape {arr.shape}")
+    # one copy only: astype(copy=True) already yields a fresh C-contiguous array
+    out = arr.copy() if arr.dtype == object else arr.astype(np.float64, copy=True)
+    check_dense_size(_bits(out), exact=out.dtype == object)
+    return out
+
+
+_UFUNCS = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.true_divide}
+
+#: passes for bits below this run as 2^i one-dimensional strided operations (see _butterfly_inplace)
+_SMALL_BLOCK_BITS = 3
+#: from this bit on, blocks of 2^i elements are long enough to be worked on in place (see below)
+_DIRECT_BLOCK_BITS = 6
+#: numpy's ufunc buffer size (elements) during those passes; its minimum, 16
+_DIRECT_BUFSIZE = 16
+
+
+def _butterfly_inplace(out: np.ndarray, superset: bool, op: str) -> np.ndarray:
+    """Run the n passes of one transform on ``out`` itself and return it.
+
+    ``out`` must be a 1-d C-contiguous float64 or object array that the caller owns
+    (the public transforms pass a fresh copy; ebf's dense paths pass vectors they
+    have just built, which saves one 2^n copy per transform).
+    """
+    if out.ndim != 1 or not out.flags.c_contiguous or not out.flags.writeable:
+        raise ValueError("an in-place dense transform needs a writeable, contiguous 1-d array")
     n = _bits(out)
-    check_dense_size(n, exact=out.dtype == object)
-    return out, n
+    ufunc = _UFUNCS[op]
+    src, dst = (1, 0) if superset else (0, 1)
+    bufsize = np.getbufsize() if n > _DIRECT_BLOCK_BITS else None
+    try:
+        for i in range(n):
+            view = out.reshape(-1, 2, 1 << i)  # a view, since out is contiguous
+            if i < _SMALL_BLOCK_BITS and n > _DIRECT_BLOCK_BITS:
+                # With blocks of only 2^i elements numpy would call its inner loop once per tiny
+                # block (and buffer the operands, as the two halves interleave in memory); 2^i
+                # long strided passes, one per offset inside the block, are several times faster
+                # (for short vectors the extra calls would cost more than they save).
+                for j in range(1 << i):
+                    a = view[:, dst, j]
+                    ufunc(a, view[:, src, j], out=a)
+                continue
+            if i == _DIRECT_BLOCK_BITS:
+                # numpy copies these 2-d views through its ufunc buffers (8192 elements by
+                # default), which pays off for short blocks only; with the smallest buffer it
+                # runs over blocks of >= 64 elements in place, about twice as fast.
+                np.setbufsize(_DIRECT_BUFSIZE)
+            a = view[:, dst, :]
+            ufunc(a, view[:, src, :], out=a)
+    finally:
+        if bufsize is not None:
+            np.setbufsize(bufsize)
+    # Whatever the strategy, every entry receives exactly the same operations in the same
+    # order as in the plain blockwise passes, so the results are bit-for-bit identical.
+    return out
 
 
 def _butterfly(v: np.ndarray, superset: bool, op: str) -> np.ndarray:
-    out, n = _prepare(v)
-    src, dst = (1, 0) if superset else (0, 1)
-    for i in range(n):
-        view = out.reshape(-1, 2, 1 << i)
-        a, b = view[:, dst, :], view[:, src, :]
-        if op == "+":
-            a += b
-        elif op == "-":
-            a -= b
-        elif op == "*":
-            a *= b
-        else:
-            a /= b
-    return out
+    return _butterfly_inplace(_prepare(v), superset, op)
 
 
 def subset_zeta(v: np.ndarray) -> np.ndarray:
