@@ -16,6 +16,7 @@ __all__ = [
     "DogmaticError",
     "LikelihoodError",
     "FrameTooLargeError",
+    "AccuracyError",
 ]
 
 
@@ -53,3 +54,8 @@ class LikelihoodError(EBFError):
 
 class FrameTooLargeError(EBFError):
     """A dense representation (2^n entries) of the frame would not fit in memory."""
+
+
+class AccuracyError(EBFError):
+    """Floating-point arithmetic cannot give a trustworthy answer here (e.g. near-total conflict in a
+    dense transform); the message names the exact or pairwise alternative."""

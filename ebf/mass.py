@@ -273,15 +273,21 @@ class MassFunction(Mapping):
 
     @classmethod
     def from_dense(cls, frame: Frame | str | Iterable, vector, representation: str = "m", *, normalize: bool = False,
-                   atol: float = ZERO_TOL) -> "MassFunction":
+                   atol: float | None = None) -> "MassFunction":
         """Build a mass function from a dense vector of length 2^n indexed by mask.
 
         ``representation`` names what the vector holds: ``"m"``, ``"b"`` (Eq. 2.10, inverted by
         the subset Möbius transform 2.11), ``"bel"`` (2.6; m(∅) = 1 − bel(Θ)), ``"pl"``
         (2.12–2.14; b(Ā) = 1 − pl(A)), ``"q"`` (2.17, inverted by 2.18) or ``"w"``
-        (conjunctive weights, Eq. 2.45–2.46; the entry of Θ is ignored). Float entries with
-        |v| <= ``atol`` are treated as rounding noise and dropped; clearly negative ones raise.
+        (conjunctive weights, Eq. 2.45–2.46; the entry of Θ is ignored).
+
+        ``atol``: after the transform back to m, float masses with |m| <= ``atol`` are treated as
+        rounding noise of the transform and dropped; clearly negative ones raise. The default is
+        0 for ``"m"`` (the vector is taken as given: a tiny mass is a mass) and ``ZERO_TOL`` = 1e-12
+        for the other representations.
         """
+        if atol is None:
+            atol = 0.0 if representation == "m" else ZERO_TOL
         frame = as_frame(frame)
         vec = np.asarray(vector)
         exact = vec.dtype == object

@@ -21,7 +21,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .errors import MassError, TotalConflictError
+from .errors import AccuracyError, MassError, TotalConflictError
 from .frame import mask_dtype, popcount
 from .mass import MassFunction, aggregate, same_frame, dense_weights, weights_to_commonalities
 from . import transforms as T
@@ -67,18 +67,29 @@ def _fold_pairwise(ms: tuple[MassFunction, ...], op) -> tuple[np.ndarray, np.nda
     return masks, vals
 
 
+#: below this 1 − K, dense (float) Dempster falls back to the pairwise form (see ``dempster``)
+DENSE_CONFLICT_LIMIT = 1e-3
+#: the largest pairwise fallback (pairs of focal sets, ~40 bytes each in temporaries)
+MAX_FALLBACK_PAIRS = 20_000_000
+
+
+def _pair_cost(ms: tuple[MassFunction, ...]) -> int:
+    """Number of focal-set pairs the pairwise forms visit when folding ``ms``."""
+    size = 1 << ms[0].frame.n
+    acc, pair_cost = len(ms[0]), 0
+    for m in ms[1:]:
+        pair_cost += acc * len(m)
+        acc = min(acc * len(m), size)
+    return pair_cost
+
+
 def _dense_is_cheaper(ms: tuple[MassFunction, ...]) -> bool:
     """Cost model: pairwise ~ Σ |F_acc|·|F_i| pairs, dense ~ (k+1)·n·2^n butterfly steps."""
     n = ms[0].frame.n
     if n > T.MAX_DENSE_BITS or (ms[0].exact and n > T.MAX_EXACT_DENSE_BITS):
         return False
-    size = 1 << n
-    acc, pair_cost = len(ms[0]), 0
-    for m in ms[1:]:
-        pair_cost += acc * len(m)
-        acc = min(acc * len(m), size)
-    dense_cost = (len(ms) + 1) * max(n, 1) * size
-    return pair_cost > dense_cost
+    dense_cost = (len(ms) + 1) * max(n, 1) * (1 << n)
+    return _pair_cost(ms) > dense_cost
 
 
 def _result(ms, masks, vals, exact, normalize=False) -> MassFunction:
@@ -231,6 +242,20 @@ def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
     # intermediate 2^n-focal-set mass function and copying it again to normalize.
     ms, exact = _common(ms)
     m = _superset_mobius(_dense_product(ms, "q"))
+    if not exact:
+        # The transform's absolute rounding error (~n·1e-16) is divided by 1 − K when normalizing,
+        # so under near-total conflict the dense form loses the small masses (they sink below the
+        # noise threshold). Then the pairwise form, whose products are exact up to one rounding,
+        # is the accurate one: use it if affordable, otherwise refuse rather than answer wrongly.
+        kept = float(m[1:].sum())
+        if kept < DENSE_CONFLICT_LIMIT:
+            if _pair_cost(ms) <= MAX_FALLBACK_PAIRS:
+                return _normalized(conjunctive_by_masses(*ms))
+            raise AccuracyError(
+                f"the conflict is so high (1 − K = {kept:.3g}) that the dense commonality form of Dempster's "
+                "rule would lose the small masses to rounding, and the pairwise form is too large; "
+                "combine exact inputs (m.to_exact()) or reduce the number of focal sets"
+            )
     try:
         return _from_dense(ms, m, exact, normalize=True)
     except TotalConflictError:

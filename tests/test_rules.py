@@ -337,3 +337,40 @@ def test_mixed_exact_and_float_inputs_give_float_results():
         mixed = fn(exact, fl)
         assert not mixed.exact, name
         assert mixed.isclose(fn(exact.to_float(), fl), atol=1e-15), name
+
+
+# -- near-total conflict on the dense path (lead) ----------------------------------------------------
+
+def _dense_high_conflict_pair(eps: float, n: int = 10):
+    """m1 on the subsets without element 0; m2 almost all on {0}, eps spread over the other sets
+    containing 0, so K = 1 − O(eps) and the inputs have enough focal sets for the dense form."""
+    rng = np.random.default_rng(1)
+    F = ebf.Frame("abcdefghij"[:n])
+    v = np.zeros(1 << n)
+    without = [A for A in range(1, 1 << n) if not A & 1]
+    v[without] = rng.random(len(without))
+    w = np.zeros(1 << n)
+    with_0 = [A for A in range(3, 1 << n) if A & 1]
+    w[with_0] = rng.random(len(with_0))
+    w *= eps / w.sum()
+    w[1] = 1 - eps
+    return ebf.MassFunction.from_dense(F, v / v.sum()), ebf.MassFunction.from_dense(F, w)
+
+
+@pytest.mark.parametrize("eps", [1e-3, 1e-9, 1e-11])
+def test_dempster_stays_accurate_under_near_total_conflict(eps):
+    m1, m2 = _dense_high_conflict_pair(eps)
+    assert ebf.rules._dense_is_cheaper((m1, m2))  # the dense form is the one the cost model picks
+    assert len(m2) == 512  # from_dense keeps the tiny masses it was given ("m": atol = 0)
+    fast, oracle = ebf.dempster(m1, m2), ebf.dempster_by_masses(m1, m2)
+    assert len(fast) == len(oracle)
+    assert fast.isclose(oracle, atol=1e-12)
+
+
+def test_dempster_refuses_rather_than_losing_masses(monkeypatch):
+    m1, m2 = _dense_high_conflict_pair(1e-9)
+    monkeypatch.setattr(ebf.rules, "MAX_FALLBACK_PAIRS", 0)
+    with pytest.raises(ebf.AccuracyError, match="to_exact"):
+        ebf.dempster(m1, m2)
+    exact = ebf.dempster(m1.to_exact(), m2.to_exact())  # the exact route the message names
+    assert exact.to_float().isclose(ebf.dempster_by_masses(m1, m2), atol=1e-12)

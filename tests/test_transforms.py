@@ -4,8 +4,10 @@ import math
 from fractions import Fraction as Fr
 
 import numpy as np
+import pytest
 from hypothesis import given, settings, strategies as st
 
+import ebf
 from ebf import Frame, MassFunction
 from ebf import transforms as T
 from strategies import KINDS, mass_functions
@@ -176,9 +178,15 @@ def test_conjunctive_weights_of_a_simple_function():
 def test_from_dense_normalize_and_noise(m):
     v = m.to_dense("m")
     if not m.exact:
-        noisy = v + np.where(v == 0, 1e-14, 0.0)  # rounding noise below ZERO_TOL is dropped
+        noisy = v + np.where(v == 0, 1e-14, 0.0)  # rounding noise below ZERO_TOL is dropped on request
         noisy[-1] -= 1e-14 * np.count_nonzero(v == 0)
-        assert MassFunction.from_dense(m.frame, noisy).isclose(m, atol=1e-12)
-        assert len(MassFunction.from_dense(m.frame, noisy)) == len(m)
+        assert MassFunction.from_dense(m.frame, noisy, atol=1e-12).isclose(m, atol=1e-12)
+        assert len(MassFunction.from_dense(m.frame, noisy, atol=1e-12)) == len(m)
+        # a mass vector is taken as given by default: tiny masses are masses, not noise
+        if np.all(noisy >= 0):
+            assert len(MassFunction.from_dense(m.frame, noisy)) == 1 << m.frame.n
+        else:  # and a tiny negative one is an error, not noise
+            with pytest.raises(ebf.MassError, match="negative"):
+                MassFunction.from_dense(m.frame, noisy)
     doubled = MassFunction.from_dense(m.frame, v * 2, normalize=True)
     assert doubled == m.normalize() if m.exact else doubled.isclose(m.normalize())
