@@ -26,7 +26,7 @@ import numpy as np
 
 from .errors import LikelihoodError, TotalConflictError
 from .frame import Frame, SubsetLike, masks_to_bool, mask_dtype
-from .mass import MassFunction, as_frame, same_frame
+from .mass import ZERO_TOL, MassFunction, as_frame, same_frame
 from .rules import dempster
 from . import transforms as T
 
@@ -272,7 +272,7 @@ def gbt_posterior(prior: MassFunction, likelihoods, *more, normalize: bool = Tru
     qg = T.subset_zeta_mul(qg)
     post = T.superset_mobius(q_prior * qg)
     if not normalize:
-        return MassFunction.from_dense(prior.frame, post)
+        return MassFunction.from_dense(prior.frame, post, atol=ZERO_TOL)  # post is a Möbius transform: drop its noise
     # normalize before from_dense, which drops |m| <= 1e-12 as rounding noise: small likelihoods
     # give small unnormalized masses that are not noise
     post[0] = Fraction(0) if exact else 0.0
@@ -282,4 +282,4 @@ def gbt_posterior(prior: MassFunction, likelihoods, *more, normalize: bool = Tru
             "the observation is impossible under every focal set of the prior (total conflict); "
             "use normalize=False to keep the conflict on ∅"
         )
-    return MassFunction.from_dense(prior.frame, post / total, normalize=True)
+    return MassFunction.from_dense(prior.frame, post / total, normalize=True, atol=ZERO_TOL)
