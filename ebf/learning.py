@@ -11,7 +11,11 @@ From the count vector n = (n_1, …, n_d) of an i.i.d. sample over a frame of d 
   ordered frames with interval focal sets (BelMax*, 5.34–5.35);
 * :func:`isopignistic_consonant` — the q-least committed isopignistic (consonant) function (5.38–5.39);
 * :func:`mcd` — Aregui and Denœux's most committed dominating consonant function, exact, one small LP
-  per element (5.40–5.41); :func:`mcd_approx` — its upper-bound approximation MCD* (5.42).
+  per element (5.40–5.41); :func:`mcd_approx` — its upper-bound approximation MCD* (5.42);
+* :func:`singleton_plausibilities` — pl({x_i}) of ML, Laplace, IDM, BelMax*, MCD* without a mass
+  function, for whole batches of count vectors (the class × action × feature histograms of
+  Sect. 5.5); BelMax*'s in O(d) per row, because the interval masses of (5.34) telescope to
+  pl(x_j) = 1 − P⁻(X_{1:j−1}) − P⁻(X_{j+1:d}).
 
 The χ² quantile of Goodman's intervals
 --------------------------------------
@@ -100,14 +104,15 @@ def idm(frame: Frame | str, counts, s=1) -> MassFunction:
 
 
 def _chi2_quantile(alpha: float, d: int, quantile: str) -> float:
-    from scipy.stats import chi2
+    # chdtri(k, p) is the χ²_k quantile of order 1 − p; scipy.special avoids importing scipy.stats
+    from scipy.special import chdtri
 
     if not 0 < alpha < 1:
         raise EBFError(f"alpha must lie in (0, 1), got {alpha}")
     if quantile == "goodman":
-        return float(chi2.ppf(1 - alpha / d, 1))
+        return float(chdtri(1, alpha / d))
     if quantile == "thesis":
-        return float(chi2.ppf(1 - alpha, 1))
+        return float(chdtri(1, alpha))
     raise EBFError(f"quantile must be 'goodman' (order 1 − α/d, Goodman 1965) or 'thesis' (order 1 − α), got {quantile!r}")
 
 
@@ -116,24 +121,25 @@ def goodman_intervals(counts, alpha: float = 0.05, quantile: str = "goodman") ->
 
     P^∓(x_i) = (a + 2n_i ∓ √Δ_i) / (2(n + a)), Δ_i = a (a + 4 n_i (n − n_i) / n), with ``a``
     the χ²₁ quantile of order 1 − α/d (``quantile="goodman"``) or 1 − α (``"thesis"``); see the
-    module docstring. For n = 0 the intervals are [0, 1].
+    module docstring. For n = 0 the intervals are [0, 1]. ``counts`` may be a batch of shape
+    (..., d): every row gets its own intervals (vectorised).
     """
     n = np.asarray(counts, dtype=float)
-    if n.ndim != 1 or n.size == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
-        raise EBFError("counts must be a non-empty 1-d array of finite, non-negative numbers")
-    total, d = n.sum(), n.size
-    if total == 0:
-        return np.zeros(d), np.ones(d)
+    if n.ndim == 0 or n.shape[-1] == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
+        raise EBFError("counts must be an array (..., d) of finite, non-negative numbers, d >= 1")
+    total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
     a = _chi2_quantile(alpha, d, quantile)
-    delta = a * (a + 4 * n * (total - n) / total)
-    root = np.sqrt(delta)
-    lower = np.clip((a + 2 * n - root) / (2 * (total + a)), 0.0, 1.0)
-    upper = np.clip((a + 2 * n + root) / (2 * (total + a)), 0.0, 1.0)
-    return lower, upper
+    empty = total == 0
+    safe = np.where(empty, 1.0, total)
+    delta = a * (a + 4 * n * (safe - n) / safe)
+    root = np.sqrt(np.maximum(delta, 0.0))
+    lower = np.clip((a + 2 * n - root) / (2 * (safe + a)), 0.0, 1.0)
+    upper = np.clip((a + 2 * n + root) / (2 * (safe + a)), 0.0, 1.0)
+    return np.where(empty, 0.0, lower), np.where(empty, 1.0, upper)
 
 
 def lower_probabilities(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """P⁻(X) for every X ⊆ Θ (dense, by mask) induced by singleton intervals.
+    """P⁻(X) for every X ⊆ Θ (dense, by mask) induced by singleton intervals: the bounds of constraint (5.31).
 
     For probability intervals the lower probability of a set is
     P⁻(X) = max(Σ_{x∈X} P⁻(x), 1 − Σ_{x∉X} P⁺(x)) (de Campos, Huete and Moral 1994), the bound
@@ -291,36 +297,66 @@ def mcd_approx(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = 
     return MassFunction.from_possibility(frame, list(np.minimum(1.0, possibility_of(up))))
 
 
-def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quantile: str = "goodman") -> np.ndarray:
+def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quantile: str = "goodman",
+                             empty: str = "raise") -> np.ndarray:
     """pl({x_i}) of a construction without building the mass function — what classification needs.
 
     ``method`` in ``"ml"``, ``"laplace"``, ``"idm"``, ``"belmax_ordered"``, ``"mcd_approx"``. Linear or
-    quadratic in d, so d = 100 (or more) is cheap.
+    quadratic in d, so d = 100 (or more) is cheap. ``counts`` may be a batch (..., d) — e.g. the
+    class × action × feature histograms of Sect. 5.5 — and then every row is done at once.
+
+    ``empty`` says what ML does with a row without observations (5.19 is undefined there):
+    ``"raise"`` or ``"uniform"`` (1/d, the no-information answer of a probabilist). The other
+    methods are defined at n = 0 (Laplace uniform, IDM, BelMax* and MCD* vacuous).
     """
     n = np.asarray(counts, dtype=float)
-    total, d = n.sum(), n.size
+    if n.ndim == 0 or n.shape[-1] == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
+        raise EBFError("counts must be an array (..., d) of finite, non-negative numbers, d >= 1")
+    total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
     if method == "ml":
-        if total == 0:
-            raise EBFError("maximum likelihood needs at least one observation")
+        if (total == 0).any():
+            if empty == "uniform":
+                return np.where(total == 0, 1.0 / d, n / np.where(total == 0, 1.0, total))
+            if empty != "raise":
+                raise EBFError(f"empty must be 'raise' or 'uniform', got {empty!r}")
+            raise EBFError("maximum likelihood needs at least one observation (or pass empty='uniform')")
         return n / total
+    if not s > 0:
+        raise EBFError(f"the smoothing parameter s must be > 0, got {s}")
     if method == "laplace":
         return (n + s) / (total + s * d)
     if method == "idm":
         return (n + s) / (total + s)
     if method == "mcd_approx":
         _, up = goodman_intervals(n, alpha, quantile)
-        return np.minimum(1.0, possibility_of(up))
+        return np.minimum(1.0, np.minimum(up[..., :, None], up[..., None, :]).sum(axis=-1))
     if method == "belmax_ordered":
+        # pl(x_j) = Σ_{i ≤ j ≤ k} m(X_{i:k}); with the masses of (5.34) the double sum telescopes to
+        # P⁻(Θ) − P⁻(X_{1:j−1}) − P⁻(X_{j+1:d}) = 1 − P⁻(left of x_j) − P⁻(right of x_j): O(d) per row.
+        # (The masses are ≥ 0 because P⁻ of probability intervals is 2-monotone; checked against
+        # the mass function of belmax_ordered in the tests.)
         lo, up = goodman_intervals(n, alpha, quantile)
-        P = _interval_lower(lo, up)
-        i, k = np.triu_indices(d)
-        def at(a, b):
-            return np.where((a <= b) & (a < d) & (b >= 0), P[np.clip(a, 0, d), np.clip(b, 0, d)], 0.0)
-        m = at(i, k) - at(i + 1, k) - at(i, k - 1) + at(i + 1, k - 1)
-        m = np.where(np.abs(m) < 1e-10, 0.0, m)
-        m = m / m.sum()
-        # pl(x_j) = Σ over intervals containing j: i ≤ j ≤ k
-        j = np.arange(d)
-        contains = (i[None, :] <= j[:, None]) & (k[None, :] >= j[:, None])
-        return contains.astype(float) @ m
+        zero = np.zeros(lo.shape[:-1] + (1,))
+        clo = np.concatenate((zero, np.cumsum(lo, axis=-1)), axis=-1)  # Σ_{i<j} lo_i
+        cup = np.concatenate((zero, np.cumsum(up, axis=-1)), axis=-1)
+        Lo, Up = clo[..., -1:], cup[..., -1:]
+        left = np.maximum(clo[..., :-1], 1 - (Up - cup[..., :-1]))          # P⁻(X_{1:j−1}), 0-based X_{0:j−1}
+        right = np.maximum(Lo - clo[..., 1:], 1 - cup[..., 1:])              # P⁻(X_{j+1:d})
+        left = np.where(np.arange(d) == 0, 0.0, np.clip(left, 0.0, 1.0))    # the empty interval has P⁻ = 0
+        right = np.where(np.arange(d) == d - 1, 0.0, np.clip(right, 0.0, 1.0))
+        return np.clip(1.0 - left - right, 0.0, 1.0)
     raise EBFError(f"unknown method {method!r}; choose ml, laplace, idm, belmax_ordered or mcd_approx")
+
+
+def _interval_lower_batch(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """:func:`_interval_lower` for a batch of interval vectors (..., d) -> (..., d+1, d+1)."""
+    d = lo.shape[-1]
+    zero = np.zeros(lo.shape[:-1] + (1,))
+    clo = np.concatenate((zero, np.cumsum(lo, axis=-1)), axis=-1)
+    cup = np.concatenate((zero, np.cumsum(up, axis=-1)), axis=-1)
+    i, k = np.meshgrid(np.arange(d + 1), np.arange(d + 1), indexing="ij")
+    hi, lw = np.minimum(k + 1, d), np.minimum(i, d)
+    inside = np.take(clo, hi, axis=-1) - np.take(clo, lw, axis=-1)  # np.take: much faster than 2-d fancy indexing
+    outside = cup[..., d:d + 1, None] - (np.take(cup, hi, axis=-1) - np.take(cup, lw, axis=-1))
+    P = np.clip(np.maximum(inside, 1 - outside), 0.0, 1.0)
+    return np.where(i <= k, P, 0.0)

@@ -145,3 +145,34 @@ def test_large_frame_ordered_methods():
     pl = L.singleton_plausibilities("belmax_ordered", counts, alpha=0.5)
     assert np.allclose(pl[:5], [m.pl([x]) for x in range(5)], atol=1e-12)
     assert np.all(L.singleton_plausibilities("mcd_approx", counts, 0.5) <= 1)
+
+
+@pytest.mark.parametrize("method", ["ml", "laplace", "idm", "belmax_ordered", "mcd_approx"])
+def test_singleton_plausibilities_batched_equal_row_by_row(method):
+    rng = np.random.default_rng(11)
+    counts = rng.integers(0, 6, size=(3, 4, 7))
+    counts[0, 0] = 0  # an empty row
+    batch = L.singleton_plausibilities(method, counts, alpha=0.5, empty="uniform")
+    for idx in np.ndindex(3, 4):
+        row = counts[idx]
+        if method == "ml" and row.sum() == 0:
+            assert np.allclose(batch[idx], 1 / 7)
+            continue
+        assert np.allclose(batch[idx], L.singleton_plausibilities(method, row, alpha=0.5), atol=1e-12)
+    lo, up = L.goodman_intervals(counts, 0.5)
+    assert np.allclose(lo[1, 2], L.goodman_intervals(counts[1, 2], 0.5)[0])
+    with pytest.raises(ebf.EBFError, match="empty"):
+        L.singleton_plausibilities("ml", counts)
+
+
+def test_belmax_ordered_plausibility_closed_form_on_random_counts():
+    """pl(x_j) = 1 − P⁻(before j) − P⁻(after j), the telescoped (5.34), against the mass function."""
+    rng = np.random.default_rng(12)
+    for _ in range(40):
+        d = int(rng.integers(1, 9))
+        counts = rng.integers(0, 6, d) * (rng.random(d) < 0.7)
+        alpha = float(rng.choice([0.05, 0.3, 0.5]))
+        m = L.belmax_ordered(ebf.Frame(range(d)), counts, alpha=alpha)
+        pl = L.singleton_plausibilities("belmax_ordered", counts, alpha=alpha)
+        assert np.allclose(pl, [m.pl([x]) for x in range(d)], atol=1e-9)
+        assert np.all(m.masses >= 0)
