@@ -19,8 +19,8 @@ The architecture of Fig. 5.1 repeats: choose the action of largest expected info
 
 Throughout, the model is an array ``pl`` of shape (|Θ|, |Θ_u|, |Θ_z|) and a test item is the
 feature index observed at each action, an int array of shape (|Θ_u|,) (the descriptor at the
-action's prototype position, Sect. 5.5.3: "during recognition, features are only extracted at the
-centroids of actions").
+action's prototype position: at test time a feature is computed only at the centre of each action
+cluster, Sect. 5.5.3).
 """
 
 from __future__ import annotations
