@@ -9,7 +9,6 @@ likelihood P(z_t | x_t), resample. The resampler is the same as the evidential f
 
 from __future__ import annotations
 
-from collections.abc import Callable
 
 import numpy as np
 

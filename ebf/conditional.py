@@ -14,7 +14,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .errors import EBFError, FrameMismatchError, MassError, SubsetError, TotalConflictError
+from .errors import EBFError, MassError, SubsetError, TotalConflictError
 from .mass import MassFunction, same_frame, REPRESENTATIONS
 from .rules import disjunctive, disjunctive_by_masses
 from .conditioning import condition

@@ -25,8 +25,8 @@ from numbers import Rational
 import numpy as np
 
 from .errors import LikelihoodError, TotalConflictError
-from .frame import Frame, SubsetLike, masks_to_bool, mask_dtype
-from .mass import ZERO_TOL, MassFunction, as_frame, same_frame
+from .frame import Frame, masks_to_bool, mask_dtype
+from .mass import ZERO_TOL, MassFunction, as_frame
 from .rules import dempster
 from . import transforms as T
 

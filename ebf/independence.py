@@ -9,9 +9,8 @@ from __future__ import annotations
 
 from itertools import product as _iproduct
 
-import numpy as np
 
-from .errors import EBFError, TotalConflictError
+from .errors import EBFError
 from .conditioning import condition
 from .mass import MassFunction
 from .product import ProductFrame, cylinder, marginalize, rectangle, vacuous_extension, _as_product

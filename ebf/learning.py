@@ -29,7 +29,6 @@ about Fig. 5.5 is checked in tests/test_learning.py and reported in Chapter 5.
 from __future__ import annotations
 
 from fractions import Fraction
-from collections.abc import Sequence
 
 import numpy as np
 

@@ -17,13 +17,13 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Iterator, Mapping
 from fractions import Fraction
-from numbers import Rational, Real
+from numbers import Real
 from typing import Any
 
 import numpy as np
 
 from .errors import DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError, TotalConflictError
-from .frame import Frame, SubsetLike, mask_dtype, masks_to_bool, popcount
+from .frame import Frame, SubsetLike, mask_dtype, popcount
 from . import transforms as T
 
 __all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame"]

@@ -27,7 +27,7 @@ def _plt():
 
 def plot_construction_example(true_p, counts, constructions: Mapping, frame, *, ncols: int = 3):
     """Fig. 5.5: panels (a) P*, (b) the counts, then one bar chart per construction on the non-empty subsets."""
-    from .plotting import plot_masses, subsets_by_size, subset_label
+    from .plotting import plot_masses, subsets_by_size
     from .mass import MassFunction
 
     plt = _plt()

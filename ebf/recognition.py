@@ -30,13 +30,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import EBFError, LikelihoodError
+from .errors import EBFError
 from .inference import (gbt_decision, gbt_log_normalizer, gbt_pignistic, gbt_pignistic_entropy, log_likelihoods,
                         update_exact, update_sampled)
 from .information_gain import choose_action, expected_gain, expected_gain_sampled, gbt_expected_gain
 from .learning import singleton_plausibilities
 from .mass import MassFunction
-from .uncertainty import pignistic_entropy, shannon_entropy
+from .uncertainty import pignistic_entropy
 
 __all__ = [
     "METHODS", "sensorimotor_model", "sensorimotor_histograms", "RecognitionRun", "recognize",
@@ -276,12 +276,7 @@ def recognition_curves(pl, features, *, strategy: str = "random", rng: np.random
     -------
     dict with "pignistic" (N, T+1, |Θ|), "entropy" (N, T+1), "decision" (N, T+1), "actions" (N, T).
     """
-    P = np.asarray(pl, dtype=float)
-    C, A, Z = P.shape
-    logP = log_likelihoods(P)
-    f = _features(features, A)
-    N = f.shape[0]
-    T = A if max_actions is None else min(int(max_actions), A)
+    logP, f, C, A, N, T = _batch_setup(pl, features, max_actions)
     if strategy == "random":
         if not isinstance(rng, np.random.Generator):
             raise EBFError("the random strategy needs an explicit numpy.random.Generator rng")
@@ -317,6 +312,15 @@ def recognition_curves(pl, features, *, strategy: str = "random", rng: np.random
     return {"pignistic": pig, "entropy": ent, "decision": dec, "actions": actions}
 
 
+def _batch_setup(pl, features, max_actions):
+    """Log-likelihoods, features and sizes (C, A, N, T) shared by the batched evaluations."""
+    P = np.asarray(pl, dtype=float)
+    C, A, _ = P.shape
+    f = _features(features, A)
+    T = A if max_actions is None else min(int(max_actions), A)
+    return log_likelihoods(P), f, C, A, f.shape[0], T
+
+
 def classify(pl, features, *, strategy: str = "random", threshold: float = 0.99, rng: np.random.Generator,
              max_actions: int | None = None, chunk: int = 16) -> tuple[np.ndarray, np.ndarray]:
     """Decisions for many test items with the stopping rule of Sect. 5.5.4 (max BetP ≥ ``threshold``).
@@ -326,12 +330,7 @@ def classify(pl, features, *, strategy: str = "random", threshold: float = 0.99,
     impossible (total conflict); such items are decided at random among all classes and counted
     as such (the thesis' ML classifier is at chance there too).
     """
-    P = np.asarray(pl, dtype=float)
-    C, A, Z = P.shape
-    logP = log_likelihoods(P)
-    f = _features(features, A)
-    N = f.shape[0]
-    T = A if max_actions is None else min(int(max_actions), A)
+    logP, f, C, A, N, T = _batch_setup(pl, features, max_actions)
     if strategy == "random":
         actions = np.argsort(rng.random((N, A)), axis=1)[:, :T]
         z = np.take_along_axis(f, actions, axis=1)

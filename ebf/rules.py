@@ -23,7 +23,7 @@ import numpy as np
 
 from .errors import AccuracyError, MassError, TotalConflictError
 from .frame import mask_dtype, popcount
-from .mass import MassFunction, aggregate, same_frame, dense_weights, weights_to_commonalities
+from .mass import MassFunction, aggregate, same_frame, weights_to_commonalities
 from . import transforms as T
 
 __all__ = [

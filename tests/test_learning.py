@@ -1,7 +1,6 @@
 """Belief functions from data (Sect. 5.4): closed forms, LP optimality, the Fig. 5.5 claims."""
 
 from fractions import Fraction as Fr
-from itertools import combinations
 
 import numpy as np
 import pytest
@@ -59,7 +58,6 @@ def test_belmax_is_valid_and_optimal(counts):
     # optimality against an independent formulation: variables b(X), constraints b ≤ P⁻ and
     # Möbius(b) ≥ 0, maximize Σ b
     size = 1 << d
-    masks = np.arange(size)
     mob = np.zeros((size, size))
     for A in range(size):
         for B in range(size):

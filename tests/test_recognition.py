@@ -5,7 +5,6 @@ import pytest
 
 import ebf
 from ebf import recognition as R
-from ebf import information_gain as G
 
 
 def _problem(seed=0, C=4, A=6, Z=5):
