@@ -48,6 +48,7 @@ from .mass import MassFunction
 
 __all__ = [
     "update_exact", "update_sampled", "quantized_focal_sets", "importance_sampling_combination",
+    "importance_sampling_posteriors",
     "weighted_samples_to_mass_function",
     "gbt_log_normalizer", "gbt_log_pignistic", "gbt_pignistic", "gbt_pignistic_entropy", "gbt_decision",
     "log_likelihoods",
@@ -139,6 +140,58 @@ def importance_sampling_combination(samples: np.ndarray, likelihoods, rng: np.ra
         )
     Xk = X[ok]
     return compatible_sample(Xk, likelihoods, rng), np.exp(logw[ok] - logw[ok].max())
+
+
+def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.random.Generator
+                                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lines 4–16 of Fig. 5.3 for F observations at once, each combined with the same prior samples.
+
+    Row f of ``likelihoods`` is l_f(x) = pl[x](z_f). For every pair (f, k) of an observation and a prior
+    sample X^{[k]}: the log importance weight log pl[z_f](X^{[k]}) = log(1 − Π_{x∈X}(1 − l_f(x)))
+    (line 4, Eq. 3.21–3.22) and, for the pairs of positive weight, a compatible sample X̃ ~ m[z_f, X^{[k]}]
+    (lines 5–15), all drawn by one call of :func:`ebf.particles.compatible_sample` with likelihood row
+    f for the samples of observation f (``which=``). Observation f alone gives the same distribution as
+    :func:`importance_sampling_combination` (``samples``, l_f). This is the inner loop of Fig. 5.4
+    (lines 12–17) over every feature of an action. Memory and time O(F·K·|Θ|).
+
+    Parameters
+    ----------
+    samples : bool array (K, |Θ|)
+        Prior focal-set samples, shared by all observations.
+    likelihoods : array (F, |Θ|)
+        One likelihood vector per observation, values in [0, 1].
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    (compatible, log_w, obs) : (M, |Θ|) bool, (M,) float, (M,) int
+        The M pairs of positive weight, observation-major: ``obs`` is non-decreasing and names the
+        observation of each row; ``log_w`` its log weight (not normalized). An observation with no
+        row is impossible under every sample (the caller decides what that means).
+    """
+    from .particles import compatible_sample
+
+    _check_rng(rng)
+    X = np.asarray(samples)
+    if X.dtype != bool or X.ndim != 2:
+        raise EBFError(f"samples must be a boolean array of shape (K, |Θ|), got {X.dtype} {X.shape}")
+    L = np.asarray(likelihoods, dtype=float)
+    if L.ndim != 2 or L.shape[1] != X.shape[1]:
+        raise LikelihoodError(f"likelihoods must have shape (F, |Θ| = {X.shape[1]}), one row per observation; got {L.shape}")
+    if not np.all((L >= 0) & (L <= 1)):
+        raise LikelihoodError("likelihoods pl[x](z) must lie in [0, 1]; rescale densities, e.g. divide by their maximum")
+    with np.errstate(divide="ignore"):
+        log1m = np.log1p(-L)  # (F, |Θ|); −inf where l = 1
+    one = np.isneginf(log1m)
+    Xf = X.astype(float)
+    # (F, K): Σ_{x∈X, l<1} log(1 − l_f(x)), a masked product (no −inf·0). np.einsum, not a BLAS matmul: these
+    # products are small and threaded BLAS is several times slower than one core when the machine is busy
+    S = np.einsum("fx,kx->fk", np.where(one, 0.0, log1m), Xf)
+    certain = np.einsum("fx,kx->fk", one.astype(float), Xf) > 0 if one.any() else np.zeros(S.shape, dtype=bool)  # pl = 1
+    with np.errstate(divide="ignore"):
+        logw = np.where(certain, 0.0, np.log(-np.expm1(S)))  # −inf where every l_f(x), x ∈ X, is 0
+    f, k = np.nonzero(np.isfinite(logw))  # row-major: f is non-decreasing
+    return compatible_sample(X[k], L, rng, which=f), logw[f, k], f
 
 
 def weighted_samples_to_mass_function(frame, samples: np.ndarray, weights: np.ndarray) -> MassFunction:

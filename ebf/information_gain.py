@@ -34,15 +34,15 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.special import logsumexp
 
 from .errors import EBFError, FrameMismatchError, LikelihoodError, TotalConflictError
 from .frame import masks_to_bool
-from .inference import (gbt_log_normalizer, gbt_pignistic_entropy, importance_sampling_combination,
-                        log_likelihoods, quantized_focal_sets, update_exact, update_sampled,
-                        weighted_samples_to_mass_function)
+from .inference import (gbt_log_normalizer, gbt_pignistic_entropy, log_likelihoods, quantized_focal_sets,
+                        update_exact, weighted_samples_to_mass_function)
 from .mass import MassFunction
-from .uncertainty import pignistic_entropy, shannon_entropy
+from .uncertainty import pignistic_entropy
 
 __all__ = [
     "feature_plausibility", "feature_distribution", "feature_distribution_exact", "feature_distribution_sampled",
@@ -151,6 +151,9 @@ def _draw(belief, size, rng, quantize):
     return quantized_focal_sets(belief, size, rng) if quantize else sample_focal_sets(belief, size, rng)
 
 
+_CHUNK_ELEMENTS = 1 << 21  # features per vectorised batch: at most this many (feature, sample, class) triples
+
+
 def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.Generator, *,
                              inference_size: int | None = None, uncertainty: Callable[[MassFunction], float] | None = None,
                              quantize: bool = True) -> float:
@@ -160,31 +163,47 @@ def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.
     Lines 12–17: for every feature with P(z) > 0, the posterior by the importance-sampling
     combination of Fig. 5.3 with ``inference_size`` (default ``size``) samples and its uncertainty.
     The prior samples of lines 12–17 are drawn once and shared by all features (common random
-    numbers: the features are compared on the same sample). With the default U = H_BetP the
-    pignistic probabilities are read off the weighted samples without building a mass function.
+    numbers: the features are compared on the same sample), and the posteriors of all features are
+    drawn together (:func:`ebf.inference.importance_sampling_posteriors`, one vectorised call per
+    batch of about 2·10⁶ feature·sample·class triples). With the default U = H_BetP the pignistic
+    probabilities of every posterior are read off the weighted samples at once, without building
+    mass functions. A feature possible under the belief but under none of the samples is skipped
+    (it adds nothing that can be estimated).
 
     Converges to :func:`expected_gain` (uniform feature prior) as the sample sizes grow (tested).
     """
-    from .particles import sample_pignistic
+    from .inference import importance_sampling_posteriors
 
     P = _pl_u(belief, pl_u)
     pz = feature_distribution_sampled(belief, P, size, rng, quantize=quantize)
     X = _draw(belief, inference_size or size, rng, quantize)
-    if uncertainty is None:
-        U_now = pignistic_entropy(belief)
-    else:
-        U_now = float(uncertainty(belief))
+    U_now = pignistic_entropy(belief) if uncertainty is None else float(uncertainty(belief))
+    feats = np.flatnonzero(pz > 0)
+    per_call = max(1, _CHUNK_ELEMENTS // max(1, X.shape[0] * X.shape[1]))
     expected = 0.0
-    for z in np.flatnonzero(pz > 0):
-        try:
-            comp, w = importance_sampling_combination(X, P[:, z], rng)
-        except TotalConflictError:
-            continue  # z is possible under the belief but under none of the samples: it adds nothing we can estimate
+    for lo in range(0, feats.size, per_call):
+        zs = feats[lo:lo + per_call]
+        comp, logw, obs = importance_sampling_posteriors(X, P[:, zs].T, rng)
+        if obs.size == 0:
+            continue
+        new_run = np.r_[True, obs[1:] != obs[:-1]]  # obs is non-decreasing: one run of rows per feature
+        starts, run = np.flatnonzero(new_run), np.cumsum(new_run) - 1
+        present = zs[obs[starts]]
+        w = np.exp(logw - np.maximum.reduceat(logw, starts)[run])  # per feature, the largest weight is 1
         if uncertainty is None:
-            u = shannon_entropy(sample_pignistic(comp, w))
+            # BetP of each posterior (Eq. 2.83): Σ_k w_k X̃_k / |X̃_k| over the feature's rows, normalized;
+            # the sum over each run of rows is a sparse (features × rows) matrix times the samples
+            G = sp.csr_matrix((w / np.count_nonzero(comp, axis=1), np.arange(obs.size), np.r_[starts, obs.size]),
+                              shape=(starts.size, obs.size))
+            betp = G @ comp.astype(float)
+            betp /= betp.sum(axis=1, keepdims=True)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = -np.sum(np.where(betp > 0, betp * np.log2(betp), 0.0), axis=1)  # H_BetP in bits (Eq. 2.89)
         else:
-            u = float(uncertainty(weighted_samples_to_mass_function(belief.frame, comp, w)))
-        expected += pz[z] * u
+            ends = np.r_[starts[1:], obs.size]
+            u = np.array([float(uncertainty(weighted_samples_to_mass_function(belief.frame, comp[s:e], w[s:e])))
+                          for s, e in zip(starts, ends)])
+        expected += float(pz[present] @ u)
     return U_now - expected
 
 

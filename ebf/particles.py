@@ -296,14 +296,17 @@ def _unique_rows(flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     Particle sets are full of duplicates (resampling copies samples, a set-valued prediction keeps
     the copies equal, the vacuous prior is K copies of Θ), so the per-sample tables are built once
-    per distinct sample. Rows are compared by their packed bytes.
+    per distinct sample. Rows are compared by their packed bytes, viewed as one opaque item each
+    and sorted by ``np.unique`` (stable, so ``first`` is the first occurrence); the distinct rows
+    come out in byte order, which no caller depends on (every random number is drawn per input row).
     """
-    seen: dict[bytes, int] = {}
-    inverse = np.fromiter((seen.setdefault(row.tobytes(), len(seen)) for row in np.packbits(flat, axis=1)),
-                          dtype=np.int64, count=flat.shape[0])
-    first = np.full(len(seen), -1, dtype=np.int64)
-    first[inverse[::-1]] = np.arange(flat.shape[0])[::-1]
-    return first, inverse
+    K = flat.shape[0]
+    packed = np.ascontiguousarray(np.packbits(flat, axis=1))
+    if K == 0 or packed.shape[1] == 0:  # no rows, or rows of no elements (all equal)
+        return np.zeros(min(K, 1), dtype=np.int64), np.zeros(K, dtype=np.int64)
+    keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return first.astype(np.int64), inverse.reshape(K).astype(np.int64)
 
 
 def _compatible(table: _Members, unique: np.ndarray, rows: np.ndarray, lik: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -333,7 +336,45 @@ def _compatible(table: _Members, unique: np.ndarray, rows: np.ndarray, lik: np.n
     return out
 
 
-def compatible_sample(samples: np.ndarray, likelihoods, rng: np.random.Generator) -> np.ndarray:
+def _compatible_per_sample(flat: np.ndarray, lik: np.ndarray, which: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """:func:`_compatible` with likelihood row ``lik[which[k]]`` for sample k, on dense (K, |Θ|) arrays.
+
+    The per-sample likelihoods are K·|Θ| numbers, so dense work costs no more than reading them. The
+    random numbers are drawn exactly as in :func:`_compatible` (one uniform per sample for c, then one
+    per later member, or one per (sample, element) for dense samples), and a cumulative sum padded
+    with zeros equals the sum over the members, so with every row equal to l the draws are those of
+    the shared-likelihood path.
+    """
+    K, N = flat.shape
+    log1m = np.maximum(_log1m(lik), -1e4)  # finite, as in _Members; once per distinct row
+    cum = np.cumsum(log1m[which] * flat, axis=1)  # log Π_{j ≤ i, j ∈ X̂} (1 − l_j); log1m is finite, so no nan
+    S = cum[:, -1] if N else np.zeros(K)
+    if (S == 0).any():
+        raise TotalConflictError(
+            "a proposal sample has plausibility pl[z](X̂) = 0 (every likelihood in it is 0), so m[z, X̂] is undefined; "
+            "drop it first (its importance weight is 0)"
+        )
+    u = rng.random(K)
+    with np.errstate(divide="ignore"):
+        threshold = np.log1p(u * np.expm1(S))
+    ic = np.argmax(cum < threshold[:, None], axis=1)  # cum only falls at members: ic is the element x_c (Eq. 3.40)
+    none = ~(S < threshold)  # rounding left no index below the threshold: the first member, as _compatible does
+    if none.any():
+        ic[none] = np.argmax(flat[none], axis=1)
+    after = flat & (np.arange(N)[None, :] > ic[:, None])  # members after c, each in with probability l (Eq. 3.37)
+    total = int(np.count_nonzero(after))
+    if total > K * N // 8:
+        out = after & (rng.random((K, N)) < lik[which])
+    else:
+        k, i = np.divmod(np.flatnonzero(after), N)  # row-major, the member order of _compatible
+        keep = rng.random(total) < lik[which[k], i]
+        out = np.zeros((K, N), dtype=bool)
+        out[k[keep], i[keep]] = True
+    out[np.arange(K), ic] = True
+    return out
+
+
+def compatible_sample(samples: np.ndarray, likelihoods, rng: np.random.Generator, *, which=None) -> np.ndarray:
     """Draw X̃^{[k]} ⊆ X̂^{[k]}, X̃ ≠ ∅, from m[z, X̂^{[k]}] for every sample (Fig. 3.6, Eq. 3.23–3.25).
 
     m[z, X̂](X̃) = η Π_{x∈X̃} l(x) Π_{x∈X̂\\X̃} (1 − l(x)) with η⁻¹ = 1 − Π_{x∈X̂}(1 − l(x)) (Eq. 3.23, 2.74).
@@ -342,30 +383,63 @@ def compatible_sample(samples: np.ndarray, likelihoods, rng: np.random.Generator
     enters independently with probability l(x) (Eq. 3.37), so X̃ ~ m[z, Θ_c] as in Eq. (3.43–3.44).
     The work is linear in the total size of the samples.
 
+    The likelihoods are one vector l for all samples (one observation z, as in the filter), or one
+    vector l_k per sample: then X̃^{[k]} ~ m[z_k, X̂^{[k]}]. This draws the compatible samples of many
+    observations (e.g. of every feature of an action in Fig. 5.4) in one vectorised call; with
+    ``which`` the F distinct vectors are passed once and sample k uses row ``which[k]``.
+
     Parameters
     ----------
     samples : bool array (K, ...state)
         Proposal samples X̂^{[k]}; each must have pl[z](X̂) > 0 (drop the others first).
-    likelihoods : array of |Θ| values in [0, 1]
-        l(x) = pl[x](z), in the flattened state order (or already of the state shape).
+    likelihoods : array of |Θ| values in [0, 1]; or (K, |Θ|); or (F, |Θ|) with ``which``
+        l(x) = pl[x](z), in the flattened state order (or already of the state shape). With a
+        leading axis of length K (and no ``which``), row k holds the likelihoods l_k of sample k;
+        the trailing axes may again be the state shape.
     rng : numpy.random.Generator
+    which : int array (K,), optional
+        Sample k uses the likelihood row ``likelihoods[which[k]]``, 0 <= which[k] < F.
 
     Returns
     -------
-    bool array of the same shape as ``samples``.
+    bool array of the same shape as ``samples``. With one shared vector the draws for a seed are
+    those of the loop-free algorithm above (duplicate samples share one table); one row per sample
+    (or ``which``) with all rows equal to l gives the very same draws.
     """
     _check_rng(rng)
     X = np.asarray(samples)
     flat = _flat(X)
-    lik = _likelihoods(likelihoods, flat.shape[1])
-    first, inverse = _unique_rows(flat)
-    table = _Members(flat[first], _log1m(lik))
+    K, N = flat.shape
+    lik = np.asarray(likelihoods, dtype=float)
+    if which is not None:
+        idx = np.asarray(which)
+        F = lik.shape[0] if lik.ndim >= 2 else -1
+        if lik.ndim < 2 or lik.size != F * N:
+            raise LikelihoodError(f"with which=, likelihoods must have shape (F, {N}) (one row per distinct vector), got {lik.shape}")
+        if idx.shape != (K,) or not np.issubdtype(idx.dtype, np.integer) or (K and (idx.min() < 0 or idx.max() >= F)):
+            raise LikelihoodError(f"which must hold {K} integers in [0, {F}) (a likelihood row per sample)")
+    elif lik.size != N and lik.ndim >= 2 and lik.shape[0] == K and lik.size == K * N:  # one vector per sample
+        F, idx = K, np.arange(K)
+    elif lik.size != N and lik.ndim >= 2:
+        raise LikelihoodError(f"expected {N} likelihoods (one per state element) or an array of shape ({K}, {N}) "
+                              f"(one row per sample), got shape {lik.shape}")
+    else:
+        idx = None
+    if idx is not None:
+        lik = lik.reshape(F, N)
+        if not np.all((lik >= 0) & (lik <= 1)):
+            raise LikelihoodError("likelihoods pl[x](z) must lie in [0, 1]; rescale densities, e.g. divide by their maximum")
+        return _compatible_per_sample(flat, lik, idx, rng).reshape(X.shape)
+    lik = _likelihoods(lik, N)
+    first, rows = _unique_rows(flat)
+    unique = flat[first]
+    table = _Members(unique, _log1m(lik))
     if (table.total == 0).any():
         raise TotalConflictError(
             "a proposal sample has plausibility pl[z](X̂) = 0 (every likelihood in it is 0), so m[z, X̂] is undefined; "
             "drop it first (its importance weight is 0)"
         )
-    return _compatible(table, flat[first], inverse, lik, rng).reshape(X.shape)
+    return _compatible(table, unique, rows, lik, rng).reshape(X.shape)
 
 
 def resample(weights, size: int, rng: np.random.Generator, method: str = "multinomial") -> np.ndarray:

@@ -114,6 +114,35 @@ def test_importance_sampling_combination_converges_to_exact(quantize):
     assert set(approx) <= set(exact)
 
 
+def test_importance_sampling_posteriors_each_observation_converges_to_exact():
+    """Several observations on one set of prior samples (the inner loop of Fig. 5.4): each observation's
+    rows are Fig. 5.3 for that observation, within 5 delta-method standard deviations of the exact update."""
+    F = ebf.Frame("abcd")
+    prior = _random_belief(F, np.random.default_rng(3), focal=6)
+    liks = np.array([[0.8, 0.1, 0.45, 0.02], [0.05, 0.9, 0.3, 0.6], [0.0, 0.0, 1.0, 0.2], [0.0, 0.0, 0.0, 0.0]])
+    K = 40_000
+    X = I.quantized_focal_sets(prior, K, np.random.default_rng(4))
+    comp, logw, obs = I.importance_sampling_posteriors(X, liks, np.random.default_rng(5))
+    assert np.all(np.diff(obs) >= 0) and np.all(np.isfinite(logw))
+    assert not np.any(obs == 3)  # impossible under every sample: no rows
+    for f in range(3):
+        rows = obs == f
+        # the log weights are those of Fig. 5.3 line 4 for the samples of positive weight
+        ref = ebf.importance_log_weights(X, liks[f])
+        assert np.allclose(np.sort(logw[rows]), np.sort(ref[np.isfinite(ref)]), atol=1e-12)
+        approx = I.weighted_samples_to_mass_function(F, comp[rows], np.exp(logw[rows])).to_dict()
+        exact, sigma = _is_sigma(prior, liks[f], K)
+        for C in sigma:
+            assert abs(approx.get(C, 0.0) - exact.get(C, 0.0)) <= 5 * sigma[C] + 1e-12, (f, C)
+        assert set(approx) <= set(exact)
+    with pytest.raises(ebf.LikelihoodError, match="shape"):
+        I.importance_sampling_posteriors(X, liks[0], np.random.default_rng(0))
+    with pytest.raises(ebf.LikelihoodError, match=r"\[0, 1\]"):
+        I.importance_sampling_posteriors(X, liks * 2, np.random.default_rng(0))
+    with pytest.raises(ebf.EBFError, match="Generator"):
+        I.importance_sampling_posteriors(X, liks, 0)
+
+
 def test_importance_sampling_errors():
     F = ebf.Frame("abc")
     prior = ebf.MassFunction(F, {"a": 0.5, "b": 0.5})

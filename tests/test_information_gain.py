@@ -121,6 +121,25 @@ def test_monte_carlo_gain_converges_to_exact_gain():
     assert abs(reps.mean() - ex_gh) <= 5 * se + 4 / K
 
 
+def test_monte_carlo_gain_in_batches_of_features(monkeypatch):
+    """Fig. 5.4 with the features split over several vectorised calls (one or two features per
+    call, some impossible) converges like the single-call path: within 5 standard errors."""
+    rng = np.random.default_rng(7)
+    F = ebf.Frame("abcd")
+    belief = _belief(F, rng, focal=6)
+    pl_u = rng.random((4, 5)) * 0.9 + 0.05
+    pl_u[:, 4] = 0.0  # impossible under every class: P(z) = 0, skipped
+    pl_u[0, 2] = 1.0  # certain for class a: weight 1 for every sample containing a
+    exact = G.expected_gain(belief, pl_u)
+    K, M = 4000, 12
+    for per_call in (1, 2):
+        monkeypatch.setattr(G, "_CHUNK_ELEMENTS", per_call * K * F.n)
+        reps = np.array([G.expected_gain_sampled(belief, pl_u, K, np.random.default_rng(300 + r)) for r in range(M)])
+        se = reps.std(ddof=1) / np.sqrt(M)
+        assert 0 < se < 0.01
+        assert abs(reps.mean() - exact) <= 5 * se + 4 / K
+
+
 def test_choose_action_never_repeats():
     g = np.array([0.1, 0.5, 0.5, 0.2])
     assert G.choose_action(g) == 1

@@ -93,6 +93,91 @@ def test_compatible_sample_rejects_zero_plausibility():
         compatible_sample(np.array([[True, False]]), [0.0, 1.0], np.random.default_rng(0))
 
 
+PER_SAMPLE_CASES = [  # (X̂, l): distinct sets and likelihood vectors, one of them tiny
+    ("abdef", [0.9, 0.2, 0.5, 0.05, 1.0, 0.3]),
+    ("bcf", [0.4, 0.7, 0.1, 0.6, 0.2, 0.8]),
+    ("acde", [1e-3, 2e-3, 1e-3, 0.0, 5e-3, 1e-3]),
+]
+
+
+@pytest.mark.parametrize("form", ["rows", "which"])
+def test_compatible_sample_per_sample_likelihoods_distribution(form):
+    """One likelihood vector per sample (or a batch picked by ``which``): each group of rows is
+    distributed as its own m[z, X̂] (Eq. 3.23), with the rows of the three cases interleaved."""
+    frame = ebf.Frame("abcdef")
+    Kg = 30_000
+    sets = np.array([[c in A for c in "abcdef"] for A, _ in PER_SAMPLE_CASES])
+    liks = np.array([l for _, l in PER_SAMPLE_CASES])
+    group = np.arange(3 * Kg) % 3
+    rng = np.random.default_rng(11)
+    if form == "rows":
+        draws = compatible_sample(sets[group], liks[group], rng)
+    else:
+        draws = compatible_sample(sets[group], liks, rng, which=group)
+    assert draws.any(axis=1).all() and not (draws & ~sets[group]).any()
+    for g, (A, lik) in enumerate(PER_SAMPLE_CASES):
+        exact = ebf.gbt_posterior(ebf.MassFunction.categorical(frame, A, exact=False), lik)
+        assert tv(draws[group == g], exact) < tv_bound(len(exact), Kg), A
+
+
+def test_compatible_sample_per_sample_equal_rows_give_the_shared_draws():
+    """With every row equal to l, the per-sample path uses the random numbers exactly like the
+    shared path (dense and sparse Bernoulli branches, duplicate rows, structured states)."""
+    r = np.random.default_rng(12)
+    for N, K, density in [(6, 200, 0.7), (50, 300, 0.1), (2000, 40, 0.02), (12, 500, 0.9)]:
+        X = r.random((K, N)) < density
+        X[:, r.integers(N)] = True
+        X[K // 2:] = X[0]
+        lik = r.random(N) * (r.random(N) < 0.8)
+        lik[X[0]] = np.maximum(lik[X[0]], 1e-3)
+        X[:, lik == 0] &= r.random((K, int((lik == 0).sum()))) < 0.5  # members of likelihood 0 too
+        X[:, np.argmax(lik)] = True
+        shared = compatible_sample(X, lik, np.random.default_rng(N))
+        rows = compatible_sample(X, np.tile(lik, (K, 1)), np.random.default_rng(N))
+        picked = compatible_sample(X, np.stack([np.full(N, 0.5), lik]), np.random.default_rng(N), which=np.ones(K, int))
+        assert np.array_equal(shared, rows) and np.array_equal(shared, picked)
+    S = r.random((100, 2, 3)) < 0.5
+    S[:, 0, 0] = True
+    lik = r.uniform(0.1, 1, size=(2, 3))
+    per = compatible_sample(S, np.broadcast_to(lik, (100, 2, 3)), np.random.default_rng(1))
+    assert per.shape == S.shape and np.array_equal(per, compatible_sample(S, lik, np.random.default_rng(1)))
+
+
+def test_compatible_sample_per_sample_errors():
+    X = np.array([[True, False], [True, True], [False, True]])
+    rng = np.random.default_rng(0)
+    with pytest.raises(ebf.TotalConflictError, match="drop it"):
+        compatible_sample(X, [[0.5, 0.5], [0.5, 0.5], [0.5, 0.0]], rng)  # row 3's only member has l = 0
+    with pytest.raises(ebf.TotalConflictError, match="drop it"):
+        compatible_sample(X, [[0.5, 0.0], [0.0, 0.5]], rng, which=[0, 0, 0])
+    with pytest.raises(ebf.LikelihoodError, match=r"\[0, 1\]"):
+        compatible_sample(X, [[0.5, 0.5], [0.5, 1.5], [0.5, 0.5]], rng)
+    with pytest.raises(ebf.LikelihoodError, match="shape"):
+        compatible_sample(X, np.full((2, 2), 0.5), rng)  # neither (2,) nor (3, 2)
+    with pytest.raises(ebf.LikelihoodError, match="which"):
+        compatible_sample(X, np.full((2, 2), 0.5), rng, which=[0, 1, 2])
+    with pytest.raises(ebf.LikelihoodError, match="which"):
+        compatible_sample(X, np.full((2, 2), 0.5), rng, which=[0, 1])
+    with pytest.raises(ebf.LikelihoodError, match="shape"):
+        compatible_sample(X, [0.5, 0.5], rng, which=[0, 0, 0])
+
+
+def test_unique_rows_matches_a_dictionary_of_rows():
+    from ebf.particles import _unique_rows
+    r = np.random.default_rng(13)
+    for N in (1, 7, 8, 9, 300):
+        base = r.random((5, N)) < 0.5
+        X = base[r.integers(0, 5, 200)]
+        first, inverse = _unique_rows(X)
+        seen = {}
+        for k, row in enumerate(map(bytes, X)):
+            seen.setdefault(row, k)
+        assert sorted(first.tolist()) == sorted(seen.values())  # the first occurrence of every distinct row
+        assert np.array_equal(X[first[inverse]], X)  # the map row -> distinct row
+    first, inverse = _unique_rows(np.zeros((0, 4), dtype=bool))
+    assert first.size == 0 and inverse.size == 0
+
+
 def test_stability_40000_elements_tiny_likelihoods():
     N, K = 40_000, 50
     lik = np.full(N, 1e-300)

@@ -65,15 +65,22 @@ def run(quick: bool = False) -> list[dict]:
 
     # action choice, Monte Carlo (Fig. 5.4) for a general belief
     n_act = 5 if quick else A
-    t = time.perf_counter()
-    gains = [G.expected_gain_sampled(belief, pl[:, u, :], K, np.random.default_rng(u)) for u in range(n_act)]
-    G.choose_action(gains)
-    mc = (time.perf_counter() - t) * 1000 * A / n_act
+
+    def choose_mc():
+        G.choose_action([G.expected_gain_sampled(belief, pl[:, u, :], K, np.random.default_rng(u)) for u in range(n_act)])
+
+    if quick:
+        t = time.perf_counter()
+        choose_mc()
+        mc = (time.perf_counter() - t) * 1000 * A / n_act
+    else:
+        mc = _best(choose_mc, 3)
     rows.append(_row("choose one action, Monte-Carlo gain (Fig. 5.4)", f"|Θ|=10, |Θu|=50, |Θz|=100, K=1000, {len(belief)} focal sets",
                      mc, 1000, "closed form (GBT belief)", closed,
-                     note=("one run of 5 of the 50 actions, extrapolated to 50 (quick)" if quick else "one run over all 50 actions") +
-                          "; 100 importance-sampling posteriors per action, each a call of ebf.particles.compatible_sample "
-                          "(whose per-row Python de-duplication is about half of the time)"))
+                     note=("one run of 5 of the 50 actions, extrapolated to 50 (quick)" if quick else "all 50 actions") +
+                          "; per action the 100 importance-sampling posteriors are one vectorised call "
+                          "(ebf.inference.importance_sampling_posteriors: compatible_sample with a likelihood row per sample), "
+                          "about 20 numpy passes over the 100x1000x10 (feature, sample, class) array"))
 
     # one importance-sampling inference update, K = 10 000
     lik = rng.random(C)
