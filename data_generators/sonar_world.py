@@ -247,6 +247,20 @@ class SonarRun:
     def true_scan_poses(self) -> np.ndarray:
         return self.poses[self.scan_steps]
 
+    def odometry_poses(self) -> np.ndarray:
+        """Dead reckoning at every scan: the controls integrated by the noise-free motion g (Eq. 4.24)
+        from the true start pose — the baseline a SLAM filter should beat.
+
+        g turns first and then drives, so the heading after control t is φ₀ + Σ_{i≤t} ω_i Δt and
+        the position adds v_t Δt along it: two cumulative sums instead of a loop over the controls.
+        """
+        x0, y0, phi0 = self.poses[0]
+        v, w = self.controls[:, 0], self.controls[:, 1]
+        phi = phi0 + np.concatenate(([0.0], np.cumsum(w * self.dt)))
+        x = x0 + np.concatenate(([0.0], np.cumsum(np.cos(phi[1:]) * v * self.dt)))
+        y = y0 + np.concatenate(([0.0], np.cumsum(np.sin(phi[1:]) * v * self.dt)))
+        return np.column_stack((x, y, phi))[self.scan_steps]
+
     def controls_before(self, n: int) -> np.ndarray:
         """The controls between scan n−1 and scan n (empty for n = 0)."""
         if n == 0:

@@ -43,7 +43,7 @@ from .mass import MassFunction
 __all__ = [
     "FRAME", "EMPTY", "OCC", "FREE", "THETA", "RULES", "GridSpec",
     "vacuous_map", "bayesian_prior_map", "check_cells", "cell_from_mass_function", "cell_to_mass_function",
-    "combine_cells", "conjunctive_cells", "dempster_cells", "yager_cells", "dubois_prade_cells",
+    "combine_cells", "combine_channels", "conjunctive_cells", "dempster_cells", "yager_cells", "dubois_prade_cells",
     "cautious_cells", "bayesian_cells", "normalized_cells", "pignistic_occupancy", "pignistic_cells",
     "plausibility_cells", "map_to_rgb",
 ]
@@ -166,6 +166,21 @@ def _stack(e, o, f, t) -> np.ndarray:
 
 
 # -- the rules ---------------------------------------------------------------------------------
+#
+# Each rule has a kernel on the four channels (e, o, f, t) of its cells (arrays of any shape, or
+# scalars) that returns the four channels of the result; the public functions split (..., 4)
+# arrays into channels and stack the result. The SLAM filter calls the kernels directly (through
+# :func:`combine_channels`) to avoid building and splitting (..., 4) arrays on its hot path.
+
+def _conjunctive(c1, c2):
+    e1, o1, f1, t1 = c1
+    e2, o2, f2, t2 = c2
+    o = o1 * (o2 + t2) + t1 * o2
+    f = f1 * (f2 + t2) + t1 * f2
+    t = t1 * t2
+    e = e1 + e2 * (1 - e1) + o1 * f2 + f1 * o2
+    return e, o, f, t
+
 
 def conjunctive_cells(m1, m2) -> np.ndarray:
     """Smets' conjunctive rule cell by cell (Eq. 2.39–2.40, map update 4.19/4.22), unnormalized.
@@ -173,17 +188,16 @@ def conjunctive_cells(m1, m2) -> np.ndarray:
     m(o) = m₁(o) q₂(o) + m₁(Θ) m₂(o), m(¬o) likewise, m(Θ) = m₁(Θ) m₂(Θ), and m(∅) the rest
     (computed as a sum of non-negative terms, so it is never negative by rounding).
     """
-    e1, o1, f1, t1 = _split(m1)
-    e2, o2, f2, t2 = _split(m2)
-    o = o1 * (o2 + t2) + t1 * o2
-    f = f1 * (f2 + t2) + t1 * f2
-    t = t1 * t2
-    e = e1 + e2 * (1 - e1) + o1 * f2 + f1 * o2
-    return _stack(e, o, f, t)
+    return _stack(*_conjunctive(_split(m1), _split(m2)))
 
 
-def _normalize(e, o, f, t, on_total_conflict: str):
-    k = 1 - e
+def _normalized(c, on_total_conflict: str):
+    e, o, f, t = c
+    # 1 − m(∅) as the sum of the other masses: the same for valid cells, but accurate when m(∅) is
+    # within rounding of 1 (a conjunctive map after many conflicting readings), and it keeps the
+    # result summing to 1 — dividing by 1 − m(∅) would amplify any rounding in the inputs' sum by
+    # 1/(1 − m(∅)) at every application of Dempster's rule
+    k = np.asarray(o + f + t, dtype=float)
     total = ~(k > 1e-300)
     if np.any(total):
         if on_total_conflict == "raise":
@@ -193,15 +207,23 @@ def _normalize(e, o, f, t, on_total_conflict: str):
             )
         if on_total_conflict != "vacuous":
             raise EBFError(f"on_total_conflict must be 'raise' or 'vacuous', got {on_total_conflict!r}")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv = np.where(total, 0.0, 1.0 / np.where(total, 1.0, k))
-    o, f, t = o * inv, f * inv, t * inv
-    t = np.where(total, 1.0, t)
-    return _stack(np.zeros_like(o), o, f, t)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = np.where(total, 0.0, 1.0 / np.where(total, 1.0, k))
+        o, f, t = o * inv, f * inv, t * inv
+        t = np.where(total, 1.0, t)
+    else:
+        inv = 1.0 / k
+        o, f, t = o * inv, f * inv, t * inv
+    return np.zeros_like(o), o, f, t
+
+
+def _normalize(e, o, f, t, on_total_conflict: str):
+    return _stack(*_normalized((e, o, f, t), on_total_conflict))
 
 
 def normalized_cells(m, on_total_conflict: str = "vacuous") -> np.ndarray:
-    """The normalized map m'(A) = m(A)/(1 − m(∅)) cell by cell (Eq. 2.4).
+    """The normalized map m'(A) = m(A)/(1 − m(∅)) cell by cell (Eq. 2.4), with 1 − m(∅) taken as
+    m(o) + m(¬o) + m(Θ).
 
     Localization uses only this view of a map (Sect. 4.4.2), so that maps with more conflict are
     not penalised. A cell in total conflict (m(∅) = 1, which the conjunctive rule can reach by
@@ -211,19 +233,27 @@ def normalized_cells(m, on_total_conflict: str = "vacuous") -> np.ndarray:
     return _normalize(*_split(m), on_total_conflict)
 
 
+def _dempster(c1, c2, on_total_conflict: str = "raise"):
+    return _normalized(_conjunctive(c1, c2), on_total_conflict)
+
+
 def dempster_cells(m1, m2, on_total_conflict: str = "raise") -> np.ndarray:
     """Dempster's rule ⊕ cell by cell (Eq. 2.30–2.32): the conjunctive result, normalized.
 
     Raises :class:`TotalConflictError` where a cell's inputs are flatly contradictory (unless
     ``on_total_conflict="vacuous"``).
     """
-    return _normalize(*_split(conjunctive_cells(m1, m2)), on_total_conflict)
+    return _stack(*_dempster(_split(m1), _split(m2), on_total_conflict))
+
+
+def _yager(c1, c2):
+    e, o, f, t = _conjunctive(c1, c2)
+    return np.zeros_like(e), o, f, t + e
 
 
 def yager_cells(m1, m2) -> np.ndarray:
     """Yager's rule cell by cell (Eq. 2.43): the conjunctive conflict m(∅) goes to Θ."""
-    e, o, f, t = _split(conjunctive_cells(m1, m2))
-    return _stack(np.zeros_like(e), o, f, t + e)
+    return _stack(*_yager(_split(m1), _split(m2)))
 
 
 def dubois_prade_cells(m1, m2) -> np.ndarray:
@@ -249,6 +279,19 @@ def _weights(e, o, f, t, name):
     return qo * qf / t, t / qo, t / qf  # w(∅), w(o), w(¬o); t/qo <= 1 exactly in floating point
 
 
+def _cautious(c1, c2):
+    a1, b1, c1_ = _weights(*c1, "the first map")
+    a2, b2, c2_ = _weights(*c2, "the second map")
+    we, wo, wf = np.minimum(a1, a2), np.minimum(b1, b2), np.minimum(c1_, c2_)
+    t = we * wo * wf
+    o = we * wf * (1 - wo)
+    f = we * wo * (1 - wf)
+    e = np.clip(1 - (o + f + t), 0.0, None)
+    # rounding may leave o + f + t a hair above 1 when there is no conflict; renormalize that
+    s = o + f + t + e
+    return e / s, o / s, f / s, t / s
+
+
 def cautious_cells(m1, m2) -> np.ndarray:
     """Denœux's cautious rule cell by cell (Eq. 2.45–2.47), closed form on the binary frame.
 
@@ -257,18 +300,14 @@ def cautious_cells(m1, m2) -> np.ndarray:
     Inputs must be non-dogmatic (m(Θ) > 0, :class:`DogmaticError` otherwise); they may carry
     conflict (m(∅) > 0), like the maps the rule itself produces.
     """
-    e1, o1, f1, t1 = _split(m1)
-    e2, o2, f2, t2 = _split(m2)
-    a1, b1, c1 = _weights(e1, o1, f1, t1, "the first map")
-    a2, b2, c2 = _weights(e2, o2, f2, t2, "the second map")
-    we, wo, wf = np.minimum(a1, a2), np.minimum(b1, b2), np.minimum(c1, c2)
-    t = we * wo * wf
-    o = we * wf * (1 - wo)
-    f = we * wo * (1 - wf)
-    e = np.clip(1 - (o + f + t), 0.0, None)
-    # rounding may leave o + f + t a hair above 1 when there is no conflict; renormalize that
-    s = o + f + t + e
-    return _stack(e / s, o / s, f / s, t / s)
+    return _stack(*_cautious(_split(m1), _split(m2)))
+
+
+def _pignistic(c, on_total_conflict: str = "vacuous"):
+    _, o, f, t = _normalized(c, on_total_conflict)
+    p = o + 0.5 * t
+    z = np.zeros_like(p)
+    return z, p, 1 - p, z
 
 
 def pignistic_occupancy(m, on_total_conflict: str = "vacuous") -> np.ndarray:
@@ -276,15 +315,16 @@ def pignistic_occupancy(m, on_total_conflict: str = "vacuous") -> np.ndarray:
 
     A cell in total conflict gets 0.5 (it is treated as vacuous, see :func:`normalized_cells`).
     """
-    n = normalized_cells(m, on_total_conflict)
-    return n[..., OCC] + 0.5 * n[..., THETA]
+    return _pignistic(_split(m), on_total_conflict)[1]
 
 
 def pignistic_cells(m, on_total_conflict: str = "vacuous") -> np.ndarray:
     """The Bayesian cells (0, BetP(o), BetP(¬o), 0) of Eq. (2.83), shape (..., 4)."""
-    p = pignistic_occupancy(m, on_total_conflict)
-    z = np.zeros_like(p)
-    return _stack(z, p, 1 - p, z)
+    return _stack(*_pignistic(_split(m), on_total_conflict))
+
+
+def _bayesian(c1, c2):
+    return _dempster(_pignistic(c1), _pignistic(c2))
 
 
 def bayesian_cells(m1, m2) -> np.ndarray:
@@ -294,7 +334,7 @@ def bayesian_cells(m1, m2) -> np.ndarray:
     grid update (a sum of log-odds). Raises :class:`TotalConflictError` if p₁ = 1 and p₂ = 0 (or
     vice versa) in some cell.
     """
-    return dempster_cells(pignistic_cells(m1), pignistic_cells(m2))
+    return _stack(*_bayesian(_split(m1), _split(m2)))
 
 
 def plausibility_cells(m) -> tuple[np.ndarray, np.ndarray]:
@@ -303,14 +343,26 @@ def plausibility_cells(m) -> tuple[np.ndarray, np.ndarray]:
     return o + t, f + t
 
 
-_DISPATCH = {
-    "conjunctive": conjunctive_cells,
-    "dempster": dempster_cells,
-    "yager": yager_cells,
-    "dubois_prade": yager_cells,  # identical on the binary frame (tested); maps here stay normalized
-    "cautious": cautious_cells,
-    "bayesian": bayesian_cells,
+_KERNELS = {
+    "conjunctive": _conjunctive,
+    "dempster": _dempster,
+    "yager": _yager,
+    "dubois_prade": _yager,  # identical on the binary frame (tested); maps here stay normalized
+    "cautious": _cautious,
+    "bayesian": _bayesian,
 }
+
+
+def combine_channels(c1, c2, rule: str = "conjunctive"):
+    """:func:`combine_cells` on cells given as channel tuples (m(∅), m(o), m(¬o), m(Θ)) of arrays.
+
+    Returns the four channels of the result (for the SLAM filter's hot path; same formulas).
+    """
+    try:
+        fn = _KERNELS[rule]
+    except (KeyError, TypeError):
+        raise EBFError(f"unknown combination rule {rule!r}; choose one of {', '.join(RULES)}") from None
+    return fn(tuple(c1), tuple(c2))
 
 
 def combine_cells(m1, m2, rule: str = "conjunctive") -> np.ndarray:
@@ -319,11 +371,7 @@ def combine_cells(m1, m2, rule: str = "conjunctive") -> np.ndarray:
     ``rule`` is one of :data:`RULES`. ``"dubois_prade"`` is computed as Yager's rule, which it
     equals on Θ_Y for the normalized maps it produces.
     """
-    try:
-        fn = _DISPATCH[rule]
-    except (KeyError, TypeError):
-        raise EBFError(f"unknown combination rule {rule!r}; choose one of {', '.join(RULES)}") from None
-    return fn(m1, m2)
+    return _stack(*combine_channels(_split(m1), _split(m2), rule))
 
 
 def map_to_rgb(m) -> np.ndarray:

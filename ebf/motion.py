@@ -67,7 +67,7 @@ def motion_g(pose, control, dt: float) -> np.ndarray:
     Examples
     --------
     >>> motion_g([0.0, 0.0, 0.0], [1.0, np.pi / 2], 1.0).round(12).tolist()
-    [0.0, 1.0, 1.5707963267949]
+    [0.0, 1.0, 1.570796326795]
     """
     pose = np.asarray(pose, dtype=float)
     control = np.asarray(control, dtype=float)

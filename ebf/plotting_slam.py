@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from .gridmap import EMPTY, FREE, OCC, THETA, GridSpec, map_to_rgb, pignistic_occupancy
 
 __all__ = ["plot_map_components", "plot_rgb_map", "plot_occupancy"]

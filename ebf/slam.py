@@ -17,11 +17,23 @@ Rules: ``"conjunctive"``, ``"dempster"``, ``"yager"`` (= ``"dubois_prade"``), ``
 rule — this is probabilistic FastSLAM with an occupancy grid, the reduction of Sect. 4.1, tested
 against an independent probabilistic implementation in ``tests/test_slam.py``).
 
-Maps are stored in one array of shape (K, M+1, 4); the extra cell is a scratch cell that padded
-cone entries read from and write to. Resampling copies only what must be copied: a particle drawn
-c ≥ 1 times keeps its slot and is copied into c − 1 slots of particles that were not drawn, so a
-step copies K − #distinct maps (never the whole set). Paths are not copied at all: each step
-stores the poses and the parent slot of every particle, and a path is read back through the parents.
+Maps are shared until written (:class:`TiledMaps`): the grid is cut into square tiles of
+``tile`` × ``tile`` cells, each particle holds a table of tile ids into one pool, and resampling
+copies only these tables. A tile is copied when a particle that shares it is about to write into
+it — after resampling, a duplicated particle copies the ≈ 60 tiles under its cones, not its whole
+map — and all particles start out sharing one prior tile. Paths are not copied either: each step
+stores the poses and the parent of every particle, and a path is read back through the parents.
+
+How a step stays fast (K = 100, 8 sonars, 15 cm cells: ≈ 230 000 cone cells): the cells of a cone
+come from a table of candidate offsets per direction of its axis (:func:`ebf.sonar.sonar_cones`);
+each cone ends ``TAIL_SIGMAS`` = 10 σ_z behind its reading, where the cause plausibility is below
+e^{−50} and a cell changes neither the weight nor its own masses beyond double-precision rounding;
+the K·B cones are processed in groups of similar length, so padding and temporaries stay small;
+the weight (closed form of Eq. 4.47–4.49) and the inverse model share the cause plausibilities;
+the combination rules run on the four mass channels directly (:func:`ebf.gridmap.combine_channels`).
+Everything stays float64, so that conjunctive and Dempster runs with one seed give identical
+particle trajectories (their weights agree to rounding, ~10⁻¹⁶, and a resampling draw flips only
+if a uniform number falls within that distance of a cumulative weight).
 """
 
 from __future__ import annotations
@@ -32,12 +44,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import EBFError
-from .gridmap import RULES, THETA, GridSpec, bayesian_prior_map, combine_cells, pignistic_occupancy, vacuous_map
+from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, _normalized, bayesian_prior_map, combine_channels,
+                      pignistic_occupancy, vacuous_map)
 from .motion import MotionModel, sample_motion
-from .sonar import SonarModel, border_discount, discount_cells, importance_weight, inverse_model, sonar_cones
+from .sonar import (SonarModel, _candidate_widths, _cone_geometry, _cone_rows, _inverse_kernel, _mounts,
+                    _weight_kernel, border_discount, cause_plausibility, sonar_cones)
 
-__all__ = ["EvidentialFastSLAM", "SlamResult", "run_slam", "resample_indices", "effective_sample_size",
-           "position_errors", "map_accuracy", "covered_cells"]
+#: cones end this many σ_z behind their reading (see EvidentialFastSLAM._weigh_and_update)
+TAIL_SIGMAS = 10.0
+
+__all__ = ["EvidentialFastSLAM", "TiledMaps", "SlamResult", "run_slam", "resample_indices", "effective_sample_size",
+           "position_errors", "map_accuracy", "covered_cells", "map_from_known_poses", "scan_plausibility"]
 
 
 def effective_sample_size(weights) -> float:
@@ -69,6 +86,176 @@ def resample_indices(weights, rng: np.random.Generator, method: str = "multinomi
     return np.minimum(np.searchsorted(c, u, side="right"), K - 1)
 
 
+_CELL = np.dtype((np.void, 32))   # one cell, four float64 masses, as a single item
+
+
+class TiledMaps:
+    """K evidential grid maps that share tiles until written (copy on write).
+
+    The (H, W) grid is cut into tiles of ``tile`` × ``tile`` cells (the last row and column of
+    tiles may stick out of the grid). ``pool`` holds tiles, shape (P, tile², 4); ``table[k, j]`` is
+    the pool slot of tile j of map k. Pool slot 0 is a scratch tile that no map uses: padded cone
+    entries read from and write to it. A map is never copied as a whole; :meth:`resample` only
+    rearranges the tables and :meth:`unshare` copies a tile just before a map that shares it is
+    written.
+
+    Parameters
+    ----------
+    grid : GridSpec
+    n_maps : int
+        K.
+    prior : array (4,)
+        The cell every map starts with (one shared tile).
+    tile : int
+        Side of a tile in cells.
+    """
+
+    def __init__(self, grid: GridSpec, n_maps: int, prior, tile: int = 8):
+        if int(tile) < 1:
+            raise EBFError(f"tile must be a positive number of cells, got {tile!r}")
+        self.grid, self.K, self.tile = grid, int(n_maps), int(tile)
+        H, W = grid.shape
+        T = self.tile
+        self.tiles_shape = (-(-H // T), -(-W // T))
+        self.n_tiles = self.tiles_shape[0] * self.tiles_shape[1]
+        r, c = np.divmod(np.arange(H * W), W)
+        #: tile index and offset inside the tile of every grid cell
+        self.cell_tile = ((r // T) * self.tiles_shape[1] + c // T).astype(np.int64)
+        self.cell_offset = ((r % T) * T + c % T).astype(np.int64)
+        self.pool = np.empty((4, T * T, 4))
+        self.pool[0] = (0.0, 0.0, 0.0, 1.0)
+        self.pool[1] = np.asarray(prior, dtype=float)
+        self.table = np.ones((self.K, self.n_tiles), dtype=np.int64)
+        self.copied = 0                # tiles copied so far
+        self._count()
+
+    # -- storage ---------------------------------------------------------------------------------
+    @property
+    def pool_rows(self) -> np.ndarray:
+        """The pool as a 1-D array of cells (one 32-byte item per cell) for ``np.take``/``np.put``."""
+        return self.pool.reshape(-1, 4).view(_CELL).reshape(-1)
+
+    def reset_scratch(self) -> None:
+        self.pool[0] = (0.0, 0.0, 0.0, 1.0)
+
+    def _count(self) -> None:
+        self.ref = np.bincount(self.table.ravel(), minlength=len(self.pool))
+        self.ref[0] = 1 << 40          # the scratch tile is never free
+
+    def _allocate(self, n: int) -> np.ndarray:
+        free = np.flatnonzero(self.ref == 0)
+        if len(free) < n:
+            old = len(self.pool)
+            size = max(2 * old, old + n - len(free))
+            pool = np.empty((size,) + self.pool.shape[1:])
+            pool[:old] = self.pool
+            self.pool = pool
+            self.ref = np.concatenate((self.ref, np.zeros(size - old, dtype=self.ref.dtype)))
+            free = np.concatenate((free, np.arange(old, size)))
+        return free[:n]
+
+    def entries(self, cells, valid, maps=None) -> np.ndarray:
+        """Table entries k·n_tiles + tile of the cone cells ``cells`` (n, ...) of maps ``maps`` (n,)
+        (default: one row per map, 0 … K−1); ``K·n_tiles`` where not ``valid``."""
+        ent = self.cell_tile[cells]
+        maps = np.arange(len(ent)) if maps is None else np.asarray(maps)
+        ent += (maps * self.n_tiles).reshape((len(ent),) + (1,) * (ent.ndim - 1))
+        ent[~valid] = self.K * self.n_tiles
+        return ent
+
+    def unshare(self, entries) -> int:
+        """Give every map its own copy of each shared tile it is about to write (the listed ``entries``).
+
+        A tile shared by r maps of which all r write here gets r − 1 copies (the first writer keeps
+        it); otherwise every writer gets a copy. Returns the number of tiles copied.
+        """
+        flat = self._table_ext
+        # the entries lie in a few maps' ranges: mark them in that window only
+        e = entries.ravel()
+        real = e[e < self.K * self.n_tiles]
+        if real.size == 0:
+            return 0
+        lo, hi = int(real.min()), int(real.max()) + 1
+        mark = np.zeros(hi - lo, dtype=bool)
+        mark[real - lo] = True
+        ent = np.flatnonzero(mark) + lo
+        pid = flat[ent]
+        shared = self.ref[pid] > 1
+        if not shared.any():
+            return 0
+        ent, pid = ent[shared], pid[shared]
+        order = np.argsort(pid, kind="stable")
+        ent, pid = ent[order], pid[order]
+        writers = np.bincount(pid, minlength=len(self.ref))
+        first = np.ones(len(pid), dtype=bool)
+        first[1:] = pid[1:] != pid[:-1]
+        keep = first & (writers[pid] == self.ref[pid])
+        ent, pid = ent[~keep], pid[~keep]
+        if len(ent) == 0:
+            return 0
+        new = self._allocate(len(ent))
+        self.pool[new] = self.pool[pid]
+        flat[ent] = new
+        self.ref -= np.bincount(pid, minlength=len(self.ref))
+        self.ref[new] = 1
+        self.copied += len(ent)
+        return len(ent)
+
+    def rows(self, entries, cells, valid) -> np.ndarray:
+        """Rows of ``pool.reshape(-1, 4)`` holding the given cone cells (row 0, scratch, where padded)."""
+        slot = self._table_ext[entries]
+        slot *= self.tile * self.tile
+        slot += self.cell_offset[cells]
+        slot[~valid] = 0
+        return slot
+
+    @property
+    def table(self) -> np.ndarray:
+        """(K, n_tiles) pool slots of the tiles of every map."""
+        return self._table_ext[:-1].reshape(self.K, self.n_tiles)
+
+    @table.setter
+    def table(self, value) -> None:
+        ext = np.zeros(self.K * self.n_tiles + 1, dtype=np.int64)   # the extra entry: padding -> scratch
+        ext[:-1] = np.asarray(value, dtype=np.int64).ravel()
+        self._table_ext = ext
+
+    def resample(self, drawn) -> None:
+        """Map k becomes the old map ``drawn[k]``: only the tables move."""
+        self.table = self.table[np.asarray(drawn)]
+        self._count()
+
+    # -- reading and writing whole maps ----------------------------------------------------------
+    def dense(self, k: int | None = None) -> np.ndarray:
+        """Map ``k`` as (H, W, 4), or all maps as (K, H, W, 4) when ``k`` is None (copies)."""
+        H, W = self.grid.shape
+        T = self.tile
+        th, tw = self.tiles_shape
+        tab = self.table if k is None else self.table[int(k)][None]
+        t = self.pool[tab].reshape(len(tab), th, tw, T, T, 4).transpose(0, 1, 3, 2, 4, 5)
+        out = t.reshape(len(tab), th * T, tw * T, 4)[:, :H, :W]
+        return np.ascontiguousarray(out if k is None else out[0])
+
+    def load(self, maps) -> None:
+        """Replace all maps by ``maps`` (K, H, W, 4) or (K, M, 4); every map gets its own tiles."""
+        H, W = self.grid.shape
+        T = self.tile
+        th, tw = self.tiles_shape
+        maps = np.asarray(maps, dtype=float).reshape(self.K, H, W, 4)
+        full = np.zeros((self.K, th * T, tw * T, 4))
+        full[..., THETA] = 1.0
+        full[:, :H, :W] = maps
+        tiles = full.reshape(self.K, th, T, tw, T, 4).transpose(0, 1, 3, 2, 4, 5).reshape(-1, T * T, 4)
+        self.pool = np.concatenate((self.pool[:1], tiles))
+        self.table = np.arange(1, 1 + self.K * self.n_tiles, dtype=np.int64).reshape(self.K, self.n_tiles)
+        self._count()
+
+    @property
+    def nbytes_in_use(self) -> int:
+        """Bytes of the tiles some map uses (shared tiles counted once)."""
+        return int(len(np.unique(self.table))) * self.pool[0].nbytes
+
+
 class EvidentialFastSLAM:
     """The particle set of evidential FastSLAM (Fig. 4.2) and its step.
 
@@ -92,11 +279,17 @@ class EvidentialFastSLAM:
     resampling : {"multinomial", "low_variance"}
     ess_threshold : float or None
         None resamples at every step (Fig. 4.2); a number in (0, 1] resamples only when ESS < it·K.
+    tile : int
+        Side (cells) of the tiles the maps share until written (:class:`TiledMaps`).
+    chunk_cells : int
+        The K·B cones of a step are processed in groups of about this many candidate cells (a
+        speed setting only: the results do not depend on it).
     """
 
     def __init__(self, grid: GridSpec, n_particles: int, rule: str, rng: np.random.Generator, start=(0.0, 0.0, 0.0),
                  mounts=None, sonar: SonarModel = SonarModel(), motion: MotionModel = MotionModel(), dt: float = 0.015,
-                 resampling: str = "multinomial", ess_threshold: float | None = None):
+                 resampling: str = "multinomial", ess_threshold: float | None = None, tile: int = 8,
+                 chunk_cells: int = 16384):
         if rule not in RULES:
             raise EBFError(f"unknown combination rule {rule!r}; choose one of {', '.join(RULES)}")
         if not isinstance(rng, np.random.Generator):
@@ -109,19 +302,19 @@ class EvidentialFastSLAM:
             raise EBFError(f"ess_threshold must lie in (0, 1] or be None, got {ess_threshold!r}")
         from .sonar import eight_sonar_mounts
         self.grid, self.K, self.rule, self.rng = grid, int(n_particles), rule, rng
-        self.mounts = eight_sonar_mounts() if mounts is None else np.asarray(mounts, dtype=float)
+        self.mounts = _mounts(eight_sonar_mounts() if mounts is None else mounts, sonar)
         self.sonar, self.motion, self.dt = sonar, motion, float(dt)
         self.resampling, self.ess_threshold = resampling, ess_threshold
-        M = grid.n_cells
-        prior = bayesian_prior_map(1) if rule == "bayesian" else vacuous_map(1)
-        self.maps = np.empty((self.K, M + 1, 4))
-        self.maps[...] = prior
+        prior = bayesian_prior_map(1)[0] if rule == "bayesian" else vacuous_map(1)[0]
+        self.store = TiledMaps(grid, self.K, prior, tile)
+        if int(chunk_cells) < 1:
+            raise EBFError(f"chunk_cells must be a positive number of cells, got {chunk_cells!r}")
+        self.chunk_cells = int(chunk_cells)
         self.poses = np.tile(np.asarray(start, dtype=float), (self.K, 1))
         self.log_weights = np.zeros(self.K)
         self.history_poses = [self.poses.copy()]
         self.history_parents = [np.arange(self.K)]
         self.last_weights = np.full(self.K, 1.0 / self.K)
-        self.copies = 0          # maps copied by resampling so far
         self.timings = {"cones": 0.0, "weights": 0.0, "update": 0.0, "resample": 0.0, "predict": 0.0}
 
     # -- the four steps --------------------------------------------------------------------------
@@ -139,54 +332,100 @@ class EvidentialFastSLAM:
             raise EBFError(f"a scan needs one reading per sonar ({len(self.mounts)}), got {z.shape}")
         if np.any(~np.isfinite(z)) or np.any(z < 0):
             raise EBFError("sonar readings must be finite and non-negative")
-        t0 = time.perf_counter()
-        cones = sonar_cones(self.poses, self.mounts, self.grid, self.sonar)
-        M = self.grid.n_cells
-        idx = np.where(cones.valid, cones.cells, M)                                   # padding -> scratch cell
-        flat = idx.reshape(self.K, -1)
-        rows = np.arange(self.K)[:, None]
-        t1 = time.perf_counter()
-        cells = self.maps[rows, flat].reshape(idx.shape + (4,))
-        zz = np.minimum(z, self.sonar.z_max)[None, :]
-        w_beam = importance_weight(zz, cells, cones.mu, self.sonar, cones.valid)      # (K, B), Eq. (4.42)
-        log_w = np.log(w_beam).sum(axis=1)                                            # Eq. (4.41)
-        t2 = time.perf_counter()
-        inv = inverse_model(zz, cones.mu, self.sonar, cones.valid)
-        inv = discount_cells(inv, np.where(cones.valid, border_discount(cones.bearing, self.sonar), 1.0))
-        # cones are disjoint, so all beams update at once; the scratch cell takes the padding
-        self.maps[rows, flat] = combine_cells(cells, inv, self.rule).reshape(self.K, -1, 4)
+        log_w = self._weigh_and_update(np.minimum(z, self.sonar.z_max))     # times itself
         t3 = time.perf_counter()
         self.log_weights = self.log_weights + log_w
         w = np.exp(self.log_weights - self.log_weights.max())
         self.last_weights = w / w.sum()
         parents = np.arange(self.K)
         if resample and (self.ess_threshold is None or effective_sample_size(w) < self.ess_threshold * self.K):
-            parents = self._resample(resample_indices(w, self.rng, self.resampling))
+            parents = resample_indices(w, self.rng, self.resampling)
+            self._resample(parents)
             self.log_weights = np.zeros(self.K)
         self.history_poses.append(self.poses.copy())
         self.history_parents.append(parents)
         t4 = time.perf_counter()
-        for k, dt_ in zip(("cones", "weights", "update", "resample"), (t1 - t0, t2 - t1, t3 - t2, t4 - t3)):
-            self.timings[k] += dt_
+        self.timings["resample"] += t4 - t3
         return np.exp(log_w)
+
+    def _weigh_and_update(self, z) -> np.ndarray:
+        """Weights (4.41)–(4.49) of all particles from their maps, then the map update (4.19).
+
+        Every cone is cut ``TAIL_SIGMAS`` σ_z behind its reading (unless the reading is z_max):
+        farther cells have l_i < e^{−50} ≈ 2·10⁻²², so they change neither the weight nor their own
+        masses beyond double-precision rounding. The K·B cones are then sorted by this range and
+        processed in groups of about ``chunk_cells`` candidate cells, which keeps the padding and
+        the temporaries small. Cones are disjoint, so each beam reads and writes only its own cells
+        and the order of the groups does not matter.
+        """
+        sonar, store, tm = self.sonar, self.store, self.timings
+        K, B = self.K, len(self.mounts)
+        until = np.where(z >= sonar.z_max, sonar.z_max, z + TAIL_SIGMAS * sonar.sigma_z)
+        # cones sorted by their range, then cut into groups of about chunk_cells candidate cells
+        by_range = np.argsort(np.tile(until, K), kind="stable")
+        beam = by_range % B
+        need = _candidate_widths(float(self.grid.resolution), float(sonar.z_max), float(sonar.half_angle))
+        width = need[np.minimum(np.ceil(until[beam] / 0.01).astype(np.int64), len(need) - 1)]
+        starts = [0]
+        while starts[-1] < len(by_range):
+            s = starts[-1]
+            cost = (np.arange(1, len(by_range) - s + 1)) * width[s:]
+            starts.append(s + max(1, int(np.searchsorted(cost, self.chunk_cells, side="right"))))
+        axis = self.poses[:, 2:3] + self.mounts[None, :]
+        log_w = np.zeros(K)
+        for s, e in zip(starts[:-1], starts[1:]):
+            t0 = time.perf_counter()
+            sel = by_range[s:e]
+            k, b = sel // B, sel % B
+            zg = z[b]
+            geom = _cone_geometry(self.poses[k, 0], self.poses[k, 1], axis[k, b], until[b], self.grid, sonar)
+            cells, mu, bearing, valid = _cone_rows(geom, max(int(geom.n_in.max()), 1))
+            t1 = time.perf_counter()
+            ent = store.entries(cells, valid, k)
+            # shared tiles about to be written are copied first (same content, so reading the copy
+            # is the same); the padding reads the scratch tile, a vacuous cell
+            store.unshare(ent)
+            rows = store.rows(ent, cells, valid)
+            cur = np.take(store.pool_rows, rows).view(float).reshape(rows.shape + (4,))
+            e, o, f, t = cur[..., EMPTY], cur[..., OCC], cur[..., FREE], cur[..., THETA]
+            l = cause_plausibility(zg[:, None], mu, sonar.sigma_z)                  # (4.36); 0 on padding (μ = ∞)
+            if self.rule in ("conjunctive", "cautious"):                          # maps with conflict
+                _, no, nf, nt = _normalized((e, o, f, t), "vacuous")               # Sect. 4.4.2
+            else:                                                                 # m(∅) = 0 already
+                no, nf, nt = o, f, t
+            w = _weight_kernel(zg, l, no, nf, nt, sonar)                          # (4.42)–(4.49)
+            log_w += np.bincount(k, weights=np.log(w), minlength=K)               # (4.41)
+            t2 = time.perf_counter()
+            scale = 1 - border_discount(bearing, sonar)                           # Fig. 4.7
+            occ, free = _inverse_kernel(zg, l, sonar, scale)                      # (4.50)–(4.65)
+            theta = 1 - occ - free
+            np.clip(theta, 0.0, 1.0, out=theta)
+            new = combine_channels((e, o, f, t), (0.0, occ, free, theta), self.rule)   # (4.19)
+            out = np.empty(rows.shape + (4,))
+            out[..., EMPTY], out[..., OCC], out[..., FREE], out[..., THETA] = new
+            np.put(store.pool_rows, rows, out.view(_CELL).reshape(rows.shape))
+            store.reset_scratch()                                                 # the padding wrote there
+            t3 = time.perf_counter()
+            tm["cones"] += t1 - t0
+            tm["weights"] += t2 - t1
+            tm["update"] += t3 - t2
+        return log_w
 
     def step(self, controls, scan, resample: bool = True) -> np.ndarray:
         """One step of Fig. 4.2: prediction, weights, map update, resampling."""
         self.predict(controls)
         return self.correct(scan, resample)
 
-    def _resample(self, drawn: np.ndarray) -> np.ndarray:
-        """Rearrange the particle set to the drawn one, copying only duplicated maps into freed slots."""
-        counts = np.bincount(drawn, minlength=self.K)
-        free = np.flatnonzero(counts == 0)
-        src = np.repeat(np.arange(self.K), np.maximum(counts - 1, 0))
-        parents = np.arange(self.K)
-        for d, s in zip(free, src):
-            np.copyto(self.maps[d], self.maps[s])
-        self.poses[free] = self.poses[src]
-        parents[free] = src
-        self.copies += len(free)
-        return parents
+    def _resample(self, drawn: np.ndarray) -> None:
+        """Particle k becomes the old particle ``drawn[k]``; the maps' tile tables move, no map is copied."""
+        drawn = np.asarray(drawn)
+        self.store.resample(drawn)
+        self.poses = self.poses[drawn]
+
+    @property
+    def copies(self) -> int:
+        """Tiles copied so far (each ``tile``² cells) because a shared tile was written."""
+        return self.store.copied
 
     # -- reading the results -----------------------------------------------------------------------
     @property
@@ -204,9 +443,16 @@ class EvidentialFastSLAM:
         return out
 
     def map(self, k: int | None = None) -> np.ndarray:
-        """The map of particle ``k`` (default: the most likely) as an (H, W, 4) array."""
-        k = self.best if k is None else int(k)
-        return self.maps[k, :-1].reshape(self.grid.shape + (4,)).copy()
+        """The map of particle ``k`` (default: the most likely) as an (H, W, 4) array (a copy)."""
+        return self.store.dense(self.best if k is None else int(k))
+
+    def dense_maps(self) -> np.ndarray:
+        """All K maps as one (K, H, W, 4) array (a copy)."""
+        return self.store.dense()
+
+    def load_maps(self, maps) -> None:
+        """Set the K maps (K, H, W, 4) or (K, M, 4), e.g. to start from a known map."""
+        self.store.load(maps)
 
 
 @dataclass
@@ -219,7 +465,7 @@ class SlamResult:
     errors: np.ndarray           # (T,) position error of ``estimates`` against the truth
     map: np.ndarray              # (H, W, 4) map of the final most likely particle
     seconds: float
-    copies: int
+    copies: int                  # tiles copied on write (see TiledMaps)
     timings: dict = field(default_factory=dict)
 
 
@@ -249,15 +495,18 @@ def map_accuracy(m, truth, rule: str = "conjunctive") -> dict:
 
 
 def run_slam(run, n_particles: int, rule: str, rng: np.random.Generator, n_scans: int | None = None,
-             progress: bool = False, **options) -> SlamResult:
+             progress: bool = False, keep: dict | None = None, **options) -> SlamResult:
     """Run evidential FastSLAM over a simulated run (``data_generators.sonar_world.SonarRun``).
 
     The first scan is taken at the start pose (no prediction); the last step is not resampled, so
-    that the most likely particle's map and path are those the last weights refer to.
+    that the most likely particle's map and path are those the last weights refer to. Pass a dict
+    as ``keep`` to get the filter itself back in ``keep["filter"]`` (e.g. to inspect its maps).
     """
     n = len(run.scans) if n_scans is None else min(int(n_scans), len(run.scans))
     slam = EvidentialFastSLAM(run.grid, n_particles, rule, rng, start=run.poses[0], mounts=run.mounts, dt=run.dt,
                               **options)
+    if keep is not None:
+        keep["filter"] = slam
     est = np.empty((n, 3))
     steps = range(n)
     if progress:
@@ -273,6 +522,33 @@ def run_slam(run, n_particles: int, rule: str, rng: np.random.Generator, n_scans
     truth = run.poses[run.scan_steps[:n]]
     return SlamResult(rule, est, slam.path(), position_errors(truth, est), slam.map(), seconds, slam.copies,
                       dict(slam.timings))
+
+
+def map_from_known_poses(run, rule: str = "conjunctive", n_scans: int | None = None,
+                         sonar: SonarModel = SonarModel()) -> np.ndarray:
+    """Mapping without localization: the map (H, W, 4) built by the update (4.19) from the *true*
+    poses of a simulated run (``run.true_scan_poses``) — the best map the sensor model can give."""
+    n = len(run.scans) if n_scans is None else min(int(n_scans), len(run.scans))
+    # one particle that is moved to the true pose before every scan; nothing random is drawn
+    s = EvidentialFastSLAM(run.grid, 1, rule, np.random.default_rng(0), start=run.poses[0], mounts=run.mounts,
+                           sonar=sonar)
+    truth = run.true_scan_poses
+    for i in range(n):
+        s.poses[:] = truth[i]
+        s.correct(run.scans[i], resample=False)
+    return s.map(0)
+
+
+def scan_plausibility(m, poses, scan, grid: GridSpec, mounts, rule: str = "conjunctive",
+                      sonar: SonarModel = SonarModel()) -> np.ndarray:
+    """The importance weight pl(z_t) of one scan (Eq. 4.41–4.49) for each of ``poses`` (n, 3),
+    all against the same fixed map ``m`` (H, W, 4) — e.g. to see how sharply a scan localizes."""
+    poses = np.atleast_2d(np.asarray(poses, dtype=float))
+    n = len(poses)
+    s = EvidentialFastSLAM(grid, n, rule, np.random.default_rng(0), mounts=mounts, sonar=sonar)
+    s.load_maps(np.broadcast_to(np.asarray(m, dtype=float), (n,) + tuple(grid.shape) + (4,)))
+    s.poses[:] = poses
+    return s.correct(scan, resample=False)           # weights from the maps before their update
 
 
 def covered_cells(path, mounts, grid: GridSpec, sonar: SonarModel = SonarModel()) -> np.ndarray:

@@ -42,7 +42,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import EBFError
-from .gridmap import EMPTY, FRAME, FREE, OCC, THETA, GridSpec, normalized_cells
+from .gridmap import FREE, OCC, THETA, GridSpec, normalized_cells
 from .mass import MassFunction
 
 __all__ = [
@@ -182,19 +182,32 @@ def importance_weight(z, cells, mu, model: SonarModel, valid=None) -> np.ndarray
     z = np.asarray(z, dtype=float)
     mu = np.asarray(mu, dtype=float)
     l = cause_plausibility(z[..., None], mu, model.sigma_z)
-    pl_o = cells[..., OCC] + cells[..., THETA]
-    pl_f = cells[..., FREE] + cells[..., THETA]
-    a = pl_o * l
-    b = pl_f - cells[..., THETA] * l
+    o, f, t = cells[..., OCC], cells[..., FREE], cells[..., THETA]
     if valid is not None:
+        # padding behaves as a vacuous cell that cannot cause the reading (l = 0): a = 0, b = 1
         valid = np.asarray(valid, dtype=bool)
-        a = np.where(valid, a, 0.0)
-        b = np.where(valid, b, 1.0)
-    a, b = np.broadcast_arrays(a, b)
+        l = np.where(valid, l, 0.0)
+        o, f, t = np.where(valid, o, 0.0), np.where(valid, f, 0.0), np.where(valid, t, 1.0)
+    return _weight_kernel(z, l, o, f, t, model)
+
+
+def _weight_kernel(z, l, o, f, t, model: SonarModel) -> np.ndarray:
+    """The closed form of (4.47)–(4.49) on normalized channels o, f, t and plausibilities l (..., M').
+
+    a_i = pl_i(o) l_i, b_i = pl_i(¬o) − m_i(Θ) l_i, P_1 = Σ_i a_i Π_{j<i} b_j + l_{M'+1} Π_j b_j.
+    A cell with l = 0 and m(Θ) = 1 (padding: a vacuous cell at infinite distance) has a = 0, b = 1.
+    """
+    a = o + t
+    a *= l
+    b = t * l
+    np.subtract(f + t, b, out=b)
     through = np.cumprod(b, axis=-1)                       # Π_{j<=i} b_j
-    before = np.concatenate((np.ones_like(through[..., :1]), through[..., :-1]), axis=-1)
-    p = np.sum(a * before, axis=-1) + max_range_plausibility(z, model.z_max) * through[..., -1]
-    return (1 - model.eps_r) * p + model.eps_r
+    a[..., 1:] *= through[..., :-1]
+    p = a.sum(axis=-1)
+    p += max_range_plausibility(z, model.z_max) * through[..., -1]
+    p *= 1 - model.eps_r
+    p += model.eps_r
+    return p
 
 
 def importance_weight_recursive(z: float, cells, mu, model: SonarModel) -> float:
@@ -266,32 +279,54 @@ def inverse_model(z, mu, model: SonarModel, valid=None) -> np.ndarray:
     l = cause_plausibility(z[..., None], mu, model.sigma_z)
     if valid is not None:
         l = np.where(np.asarray(valid, dtype=bool), l, 0.0)
-    om = 1 - l
-    l_virt = max_range_plausibility(z, model.z_max)[..., None]
-    incl = np.cumprod(om, axis=-1)                                     # L_i = Π_{c<=i}(1 − l_c)
-    prefix = np.concatenate((np.ones_like(incl[..., :1]), incl[..., :-1]), axis=-1)
-    rev = np.cumprod(om[..., ::-1], axis=-1)[..., ::-1]                 # Π_{c>=i}
-    suffix = np.concatenate((rev[..., 1:], np.ones_like(rev[..., :1])), axis=-1) * (1 - l_virt)  # Π_{c>i}, virtual incl.
-    L = incl[..., -1:] * (1 - l_virt)                                   # Π over all of Θ_C
-    defined = L < 1
-    with np.errstate(divide="ignore"):
-        eta = np.where(defined, 1.0 / np.where(defined, 1 - L, 1.0), 0.0)   # (4.59); 0 marks "undefined"
-    m_c = eta * l * prefix * suffix                                     # (4.57)
-    bel_c = eta * incl * (1 - suffix)                                   # (4.58) = η (L_i − L)
-    pl_c = eta * l                                                      # pl(C = {i}) (Fig. 4.6 line 12)
-    pi = model.pi_c
-    eta_e = 1.0 / (1 - pi * (1 - pl_c))                                 # (4.65)
-    m_ce = eta_e * (pi * pl_c + (1 - pi) * m_c)                         # (4.63)
-    bel_ce = eta_e * (1 - pi) * bel_c                                   # (4.64)
-    occ = (1 - model.eps_r) * m_ce                                      # (4.54)
-    free = (1 - model.eps_r) * bel_ce                                   # (4.55)–(4.56)
-    occ = np.where(defined, occ, 0.0)
-    free = np.where(defined, free, 0.0)
+    occ, free = _inverse_kernel(z, l, model)
     if valid is not None:
         v = np.asarray(valid, dtype=bool)
         occ, free = np.where(v, occ, 0.0), np.where(v, free, 0.0)
     theta = np.clip(1 - occ - free, 0.0, 1.0)
     return np.stack((np.zeros_like(occ), occ, free, theta), axis=-1)
+
+
+def _inverse_kernel(z, l, model: SonarModel, scale=None):
+    """m(o) and m(¬o) of the inverse model (4.54)–(4.65) from the cause plausibilities l (..., M').
+
+    ``scale`` (..., M'), if given, multiplies both (a discount (1 − α) of every cell). Cells with
+    l = 0 after the last real cell (padding) do not change the real cells' values.
+    """
+    om = 1 - l
+    incl = np.cumprod(om, axis=-1)                                     # L_i = Π_{c<=i}(1 − l_c)
+    not_virt = 1 - max_range_plausibility(z, model.z_max)[..., None]
+    suffix = np.empty_like(incl)                                        # Π_{c>i}, virtual cell included
+    np.cumprod(om[..., :0:-1], axis=-1, out=suffix[..., -2::-1])
+    suffix[..., -1] = 1.0
+    suffix *= not_virt
+    L = incl[..., -1:] * not_virt                                       # Π over all of Θ_C
+    defined = L < 1
+    with np.errstate(divide="ignore"):
+        eta = np.where(defined, 1.0 / np.where(defined, 1 - L, 1.0), 0.0)   # (4.59); 0 marks "undefined"
+    pl_c = eta * l                                                      # pl(C = {i}) (Fig. 4.6 line 12)
+    m_c = pl_c * suffix                                                 # (4.57): η l_i Π_{c<i} Π_{c>i}
+    m_c[..., 1:] *= incl[..., :-1]
+    np.subtract(1.0, suffix, out=suffix)
+    bel_c = incl
+    bel_c *= suffix
+    bel_c *= eta                                                        # (4.58) = η (L_i − L)
+    pi = model.pi_c
+    eta_e = 1 - pl_c
+    eta_e *= -pi
+    eta_e += 1
+    np.divide(1 - model.eps_r, eta_e, out=eta_e)                        # (1 − ε_r) η_e, (4.65)
+    if scale is not None:
+        eta_e *= scale
+    occ = pl_c
+    occ *= pi
+    m_c *= 1 - pi
+    occ += m_c
+    occ *= eta_e                                                        # (4.63), (4.54)
+    free = bel_c
+    free *= eta_e
+    free *= 1 - pi                                                      # (4.64), (4.55)–(4.56)
+    return occ, free
 
 
 def inverse_model_by_gbt(z: float, mu, model: SonarModel) -> np.ndarray:
@@ -361,37 +396,171 @@ def eight_sonar_mounts() -> np.ndarray:
     return np.deg2rad(np.arange(8) * 45.0)
 
 
-@lru_cache(maxsize=16)
-def _window(resolution: float, z_max: float):
-    r = int(np.ceil(z_max / resolution)) + 1
+_AXIS_BINS = 720      # cone-axis directions of the candidate tables (0.5° each)
+_TABLE_LIMIT = 1 << 20  # largest table (bins × candidates); finer grids test the whole disc instead
+
+
+@lru_cache(maxsize=8)
+def _cone_candidates(resolution: float, z_max: float, half_angle: float):
+    """Candidate cells of a cone, per direction bin of its axis, as offsets from the sensor's cell.
+
+    For bin h (axis angle θ ∈ [θ_h − δ/2, θ_h + δ/2), δ = 2π/_AXIS_BINS) the table lists every cell
+    offset (dr, dc) whose centre can lie inside the cone for *some* sensor position in its cell
+    (|e| ≤ ρ = res/√2 from the cell centre) and some θ in the bin: |v| ≤ z_max + ρ and the angle
+    of v = (dc, dr)·res within half_angle + δ/2 + asin(ρ/|v|) of θ_h. A per-pose test then keeps
+    the exact cone. Rows are sorted by |v| and padded with a far-away sentinel offset. When the
+    table would exceed ``_TABLE_LIMIT`` entries (cells much smaller than the range, e.g. Fig. 4.7)
+    it has a single row, the whole disc, used for every direction.
+
+    Returns (dx, dy, dr, dc, reach): float32 cell-centre offsets in metres and int32 cell offsets,
+    each of shape (n_bins, M_c), and the largest |offset| of a real entry.
+    """
+    rho = resolution / np.sqrt(2.0) * (1 + 1e-6) + 1e-9
+    r = int(np.ceil((z_max + rho) / resolution)) + 1
     dr, dc = np.mgrid[-r:r + 1, -r:r + 1]
     dr, dc = dr.ravel(), dc.ravel()
-    d = np.hypot(dr, dc) * resolution
-    keep = d <= z_max + resolution
-    order = np.argsort(d[keep], kind="stable")
-    return dr[keep][order], dc[keep][order]
+    vx, vy = dc * resolution, dr * resolution
+    v = np.hypot(vx, vy)
+    keep = v <= z_max + rho
+    dr, dc, vx, vy, v = dr[keep], dc[keep], vx[keep], vy[keep], v[keep]
+    order = np.argsort(v, kind="stable")
+    dr, dc, vx, vy, v = dr[order], dc[order], vx[order], vy[order], v[order]
+    delta = 2 * np.pi / _AXIS_BINS
+    estimate = len(v) * min(1.0, (2 * half_angle + delta) / (2 * np.pi)) + 4 * r
+    if _AXIS_BINS * estimate > _TABLE_LIMIT:
+        cand = np.ones((1, len(v)), dtype=bool)
+    else:
+        centers = -np.pi + (np.arange(_AXIS_BINS) + 0.5) * delta
+        ang = np.arctan2(vy, vx)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slack = np.where(v > rho, np.arcsin(np.clip(rho / v, 0, 1)), np.pi)
+        allow = half_angle + delta / 2 + slack + 1e-6
+        diff = np.abs((ang[None, :] - centers[:, None] + np.pi) % (2 * np.pi) - np.pi)
+        cand = diff <= allow[None, :]                          # (_AXIS_BINS, n_window)
+    counts = cand.sum(axis=1)
+    mc = int(counts.max())
+    pos = np.argsort(~cand, axis=1, kind="stable")[:, :mc]     # candidates first, in |v| order
+    ok = np.take_along_axis(cand, pos, 1)
+    far = 1 << 20                                              # sentinel: outside any grid and range
+    t_dr = np.where(ok, dr[pos], far).astype(np.int32)
+    t_dc = np.where(ok, dc[pos], 0).astype(np.int32)
+    t_dx = (t_dc * resolution).astype(np.float32)
+    t_dy = (t_dr * resolution).astype(np.float32)
+    for a in (t_dx, t_dy, t_dr, t_dc):
+        a.setflags(write=False)
+    return t_dx, t_dy, t_dr, t_dc, r
 
 
-_LUT_BINS = 3600
-
-
-@lru_cache(maxsize=16)
-def _mount_lut(mounts: tuple, half_angle: float):
-    """Nearest mount for each of _LUT_BINS bearing bins over [−π, π); checks the cones are disjoint."""
-    m = np.asarray(mounts)
-    centers = -np.pi + (np.arange(_LUT_BINS) + 0.5) * (2 * np.pi / _LUT_BINS)
-    diff = np.abs((centers[:, None] - m[None, :] + np.pi) % (2 * np.pi) - np.pi)
-    lut = np.argmin(diff, axis=1).astype(np.int8)
-    if len(m) > 1:
-        sm = np.sort(np.mod(m, 2 * np.pi))
+def _check_disjoint(mounts: np.ndarray, half_angle: float) -> None:
+    if len(mounts) > 1:
+        sm = np.sort(np.mod(mounts, 2 * np.pi))
         gaps = np.diff(np.concatenate((sm, sm[:1] + 2 * np.pi)))
-        if gaps.min() < 2 * half_angle + 4 * np.pi / _LUT_BINS:
+        if gaps.min() <= 2 * half_angle + 1e-9:
             raise EBFError("sonar cones overlap or touch (mount spacing <= opening angle); leave a gap between them")
-    return lut
 
 
-def sonar_cones(poses, mounts, grid: GridSpec, model: SonarModel) -> Cones:
+class _ConeGeometry(NamedTuple):
+    """The candidate cells of n cones (flat arrays of n·w entries, w candidates each) and their order."""
+
+    order: np.ndarray      # (n, w) candidate positions per cone: inside cells first, by distance
+    n_in: np.ndarray       # (n,) cells inside each cone
+    flat: np.ndarray       # (n·w,) int32 flat cell index
+    d: np.ndarray          # (n·w,) float32 distance from the sensor
+    bearing: np.ndarray    # (n·w,) float32 angle from the cone axis
+
+
+@lru_cache(maxsize=8)
+def _candidate_widths(resolution: float, z_max: float, half_angle: float):
+    """For ranges r = 0, 1 cm, 2 cm, …: how many leading candidates of any table row can lie within r."""
+    t_dx, t_dy = _cone_candidates(resolution, z_max, half_angle)[:2]
+    v = np.hypot(t_dx.astype(float), t_dy.astype(float))                 # rows are sorted by v
+    rho = resolution / np.sqrt(2.0) * (1 + 1e-6) + 1e-9
+    r = np.arange(0.0, z_max + 0.02, 0.01)
+    need = np.array([(v <= x + rho + 1e-6).sum(axis=1).max() for x in r])
+    return np.maximum(need, 1)
+
+
+def _cone_geometry(x, y, axis, limit, grid: GridSpec, model: SonarModel) -> _ConeGeometry:
+    """The cells of n cones with sensors at (x, y), axes ``axis`` and ranges ``limit`` (each (n,))."""
+    H, W = grid.shape
+    res = float(grid.resolution)
+    key = (res, float(model.z_max), float(model.half_angle))
+    t_dx, t_dy, t_dr, t_dc, reach = _cone_candidates(*key)
+    limit = np.minimum(limit, model.z_max)
+    # only the candidates that can lie within the largest range (the rows are sorted by distance)
+    w = int(_candidate_widths(*key)[min(int(np.ceil(limit.max() / 0.01)) if len(limit) else 0,
+                                        len(_candidate_widths(*key)) - 1)])
+    w = min(w, t_dx.shape[1])
+    r0, c0 = grid.cell_of(np.stack((x, y), axis=-1))
+    f32 = np.float32
+    n_bins = t_dx.shape[0]
+    h = (np.floor((axis + np.pi) * (n_bins / (2 * np.pi))).astype(np.int64)) % n_bins
+    # the sensor relative to its cell centre, and the cone axis, per cone
+    ex = (grid.origin[0] + (c0 + 0.5) * res - x).astype(f32)[:, None]
+    ey = (grid.origin[1] + (r0 + 0.5) * res - y).astype(f32)[:, None]
+    ca, sa = np.cos(axis).astype(f32)[:, None], np.sin(axis).astype(f32)[:, None]
+    dx = t_dx[:, :w][h]
+    dx += ex
+    dy = t_dy[:, :w][h]
+    dy += ey
+    fx = dx * ca
+    fx += dy * sa                                                                  # along the axis
+    fy = dy * ca
+    fy -= dx * sa                                                                  # across it
+    d = np.hypot(dx, dy)
+    bearing = np.arctan2(fy, fx)
+    inside = np.abs(bearing) <= f32(model.half_angle)
+    inside &= d <= limit.astype(f32)[:, None]
+    inside &= d > f32(1e-6)
+    rows = t_dr[:, :w][h]
+    rows += r0[:, None].astype(np.int32)
+    cols = t_dc[:, :w][h]
+    cols += c0[:, None].astype(np.int32)
+    near_edge = (r0 - reach < 0) | (r0 + reach >= H) | (c0 - reach < 0) | (c0 + reach >= W)
+    if np.any(near_edge):
+        inside &= (rows >= 0) & (rows < H) & (cols >= 0) & (cols < W)
+    else:
+        inside &= rows < H                                                         # drops the sentinel padding
+    # distance order within each cone (float32 distances; exact ties keep the table's order, i.e.
+    # of the distance from the sensor's cell centre); cells outside go to the end
+    key = np.where(inside, d, f32(np.inf))
+    order = np.argsort(key, axis=-1, kind="stable")
+    n_in = inside.sum(axis=-1)
+    flat = rows
+    flat *= np.int32(W)
+    flat += cols
+    return _ConeGeometry(order, n_in, flat.ravel(), d.ravel(), bearing.ravel())
+
+
+def _cone_rows(geom: _ConeGeometry, width: int):
+    """cells, mu, bearing, valid (n, width) of the cones of ``geom``, padded to ``width``."""
+    n, w = geom.order.shape
+    width = min(width, w)
+    gather = geom.order[:, :width] + (np.arange(n) * w)[:, None]
+    valid = np.arange(width) < geom.n_in[:, None]
+    cells = np.take(geom.flat, gather).astype(np.int64)
+    cells[~valid] = 0
+    mu = np.take(geom.d, gather).astype(float)
+    mu[~valid] = np.inf
+    brg = np.take(geom.bearing, gather).astype(float)
+    brg[~valid] = 0.0
+    return cells, mu, brg, valid
+
+
+def _mounts(mounts, model: SonarModel) -> np.ndarray:
+    mounts = (np.asarray(mounts, dtype=float).ravel() + np.pi) % (2 * np.pi) - np.pi
+    _check_disjoint(mounts, float(model.half_angle))
+    return mounts
+
+
+def sonar_cones(poses, mounts, grid: GridSpec, model: SonarModel, max_range=None) -> Cones:
     """The cells inside every sonar cone for every pose (cell centres within z_max and ±half_angle).
+
+    A cell belongs to a cone when its centre lies at a distance d ∈ (0, z_max] from the sensor and
+    at a bearing |β| ≤ half_angle from the cone's axis. The candidates come from a table indexed by
+    the direction of the axis (:func:`_cone_candidates`, a superset of every cone whose axis lies
+    in the bin, for any sensor position in its cell), so each step only tests ≈ 1.3 M' cells per
+    cone instead of the whole disc of radius z_max; the geometry of the test is float32.
 
     Parameters
     ----------
@@ -401,62 +570,25 @@ def sonar_cones(poses, mounts, grid: GridSpec, model: SonarModel) -> Cones:
         Mount angles relative to the heading. Cones must be disjoint (mount spacing > opening angle).
     grid : GridSpec
     model : SonarModel
+    max_range : array broadcastable to (K, B), optional
+        Leave out cells farther than this (at most z_max) — the SLAM filter cuts each cone a few
+        σ_z behind its reading, where the cells no longer matter.
 
     Returns
     -------
     Cones
-        Cells sorted by distance from the pose (to 16-bit precision, z_max/65535 ≈ 0.08 mm for
-        5 m; nearer ties keep the order of the distance from the robot's cell centre); cells
-        outside the grid are left out.
+        Cells sorted by their (float32) distance from the sensor; exact ties keep the order of the
+        distance from the sensor's cell centre. Cells outside the grid are left out. Distances and
+        bearings are float32 values cast to float.
     """
     poses = np.atleast_2d(np.asarray(poses, dtype=float))
-    mounts = (np.asarray(mounts, dtype=float).ravel() + np.pi) % (2 * np.pi) - np.pi
-    B = len(mounts)
-    lut = _mount_lut(tuple(mounts.tolist()), float(model.half_angle))
-    K = poses.shape[0]
-    H, W = grid.shape
-    res = grid.resolution
-    dr, dc = _window(float(res), float(model.z_max))
-    n_w = len(dr)
-    r0, c0 = grid.cell_of(poses)
-    rows = r0[:, None] + dr[None, :]
-    cols = c0[:, None] + dc[None, :]
-    f32 = np.float32
-    dx = (grid.origin[0] + (cols + 0.5) * res - poses[:, :1]).astype(f32)
-    dy = (grid.origin[1] + (rows + 0.5) * res - poses[:, 1:2]).astype(f32)
-    c, s = np.cos(poses[:, 2:3]).astype(f32), np.sin(poses[:, 2:3]).astype(f32)
-    fx = dx * c + dy * s                                        # the cell in the robot's frame
-    fy = dy * c - dx * s
-    d = np.sqrt(dx * dx + dy * dy)
-    inside = (rows >= 0) & (rows < H) & (cols >= 0) & (cols < W) & (d <= f32(model.z_max)) & (d > f32(1e-6))
-    bearing = np.arctan2(fy, fx)                                # in [−π, π]
-    idx = ((bearing + f32(np.pi)) * f32(_LUT_BINS / (2 * np.pi))).astype(np.int32)
-    beam = lut[np.minimum(idx, _LUT_BINS - 1)]
-    rel = bearing - mounts.astype(f32)[beam]
-    rel = np.where(rel > np.pi, rel - f32(2 * np.pi), np.where(rel < -np.pi, rel + f32(2 * np.pi), rel))
-    beam = np.where(inside & (np.abs(rel) <= f32(model.half_angle)), beam, np.int8(B))
-    # distance order within each cone: a stable radix sort on the distance quantized to 16 bits,
-    # then a stable (radix) sort by beam, which groups the cones and keeps each one sorted
-    q = np.minimum(d * f32(65535 / model.z_max), f32(65535)).astype(np.uint16)
-    dsort = np.argsort(q, axis=1, kind="stable")
-    beam = np.take_along_axis(beam, dsort, 1)
-    g = np.argsort(beam, axis=1, kind="stable")
-    perm = np.take_along_axis(dsort, g, 1)
-    beam = np.take_along_axis(beam, g, 1)
-    counts = np.bincount((np.arange(K)[:, None] * (B + 1) + beam).ravel(), minlength=K * (B + 1)).reshape(K, B + 1)
-    mmax = max(int(counts[:, :B].max()) if K else 0, 1)
-    starts = np.concatenate((np.zeros((K, 1), dtype=np.int64), np.cumsum(counts, axis=1)[:, :-1]), axis=1)
-    kk, jj = np.nonzero(beam < B)
-    bb = beam[kk, jj].astype(np.int64)
-    dest = (kk * B + bb) * mmax + (jj - starts[kk, bb])
-    src = kk * n_w + perm[kk, jj]
-    cells = np.zeros(K * B * mmax, dtype=np.int64)
-    mu = np.full(K * B * mmax, np.inf)
-    brg = np.zeros(K * B * mmax)
-    valid = np.zeros(K * B * mmax, dtype=bool)
-    cells[dest] = (rows * W + cols).ravel()[src]
-    mu[dest] = d.ravel()[src]
-    brg[dest] = rel.ravel()[src]
-    valid[dest] = True
-    shape = (K, B, mmax)
+    mounts = _mounts(mounts, model)
+    K, B = poses.shape[0], len(mounts)
+    axis = (poses[:, 2:3] + mounts[None, :]).ravel()
+    limit = np.full(K * B, float(model.z_max)) if max_range is None else \
+        np.broadcast_to(np.asarray(max_range, dtype=float), (K, B)).ravel()
+    geom = _cone_geometry(np.repeat(poses[:, 0], B), np.repeat(poses[:, 1], B), axis, limit, grid, model)
+    width = max(int(geom.n_in.max()) if geom.n_in.size else 0, 1)
+    cells, mu, brg, valid = _cone_rows(geom, width)
+    shape = (K, B, cells.shape[1])
     return Cones(cells.reshape(shape), mu.reshape(shape), brg.reshape(shape), valid.reshape(shape))

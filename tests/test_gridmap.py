@@ -158,3 +158,17 @@ def test_grid_spec_geometry():
     x, y = g.centers()
     assert x[0, 0] == -0.75 and y[0, 0] == 2.25 and x.shape == (4, 6)
     assert g.extent == (-1.0, 2.0, 2.0, 4.0)
+
+
+def test_repeated_updates_stay_normalized_and_conjunctive_matches_dempster():
+    """Many conflicting updates: Dempster's rule keeps its cells summing to 1 (dividing by 1 − m(∅)
+    would amplify rounding at every step), and the normalized conjunctive cell equals Dempster's
+    even when m(∅) is within rounding of 1 (the SLAM maps of thesis footnote 6)."""
+    d = c = np.array([[0.0, 0.9, 0.05, 0.05]])
+    evidence = np.array([[0.0, 0.3, 0.5, 0.2], [0.0, 0.6, 0.2, 0.2], [0.0, 0.05, 0.75, 0.2]])
+    for i in range(300):
+        d = G.dempster_cells(d, evidence[i % 3][None])
+        c = G.conjunctive_cells(c, evidence[i % 3][None])
+        assert abs(d.sum() - 1) < 1e-13
+    assert 0 < c[0, 1:].sum() < 1e-30 and 1 - c[0, G.EMPTY] < 1e-15   # 1 − m(∅) is all rounding, the masses are not
+    np.testing.assert_allclose(G.normalized_cells(c), d, rtol=1e-10, atol=0)

@@ -33,21 +33,53 @@ def test_resample_indices_distribution():
     assert L.effective_sample_size([1, 1, 1, 1]) == pytest.approx(4)
 
 
-def test_resampling_copies_only_duplicated_maps():
+def test_tiled_maps_share_until_written():
+    grid = G.GridSpec((5, 6), 1.0)
+    store = L.TiledMaps(grid, 6, G.vacuous_map(1)[0], tile=2)
+    assert store.tiles_shape == (3, 3) and store.dense().shape == (6, 5, 6, 4)
+    assert np.all(store.dense() == G.vacuous_map((6, 5, 6)))          # all maps share the prior tile
+    rng = np.random.default_rng(2)
+    maps = rng.dirichlet([1] * 4, size=(6, 5, 6))
+    store.load(maps)
+    np.testing.assert_array_equal(store.dense(), maps)
+    np.testing.assert_array_equal(store.dense(3), maps[3])
+    drawn = np.array([2, 2, 2, 0, 5, 0])
+    store.resample(drawn)
+    assert store.copied == 0                                           # resampling copies nothing
+    np.testing.assert_array_equal(store.dense(), maps[drawn])
+    # map 1 writes cells 0 and 8 (tiles 0 and 1); map 0 writes cell 29 (tile 8); maps 0-2 share all three
+    cells = np.array([[29, 0], [0, 8], [0, 0], [0, 0], [0, 0], [0, 0]])
+    valid = np.zeros((6, 2), bool)
+    valid[0, 0] = valid[1, :] = True
+    ent = store.entries(cells, valid)
+    assert store.unshare(ent) == 3                                     # one copy per shared tile written
+    rows = store.rows(ent, cells, valid)
+    pool = store.pool.reshape(-1, 4)
+    pool[rows[valid]] = [0.0, 1.0, 0.0, 0.0]
+    want = maps[drawn].reshape(6, 30, 4).copy()
+    want[0, 29] = want[1, 0] = want[1, 8] = [0.0, 1.0, 0.0, 0.0]
+    np.testing.assert_array_equal(store.dense().reshape(6, 30, 4), want)
+    # a tile that every map sharing it writes is copied for all but one of them
+    both = np.zeros((6, 2), bool)
+    both[3, 0] = both[5, 0] = True                                     # maps 3 and 5 share tile 0 of old map 0
+    assert store.unshare(store.entries(np.zeros((6, 2), np.int64), both)) == 1
+    assert L.TiledMaps(grid, 2, G.vacuous_map(1)[0], tile=3).n_tiles == 4
+    with pytest.raises(ebf.EBFError, match="tile"):
+        L.TiledMaps(grid, 2, G.vacuous_map(1)[0], tile=0)
+
+
+def test_resampling_moves_particles_without_copying_maps():
     grid = G.GridSpec((5, 6), 1.0)
     s = L.EvidentialFastSLAM(grid, 6, "conjunctive", np.random.default_rng(1))
     rng = np.random.default_rng(2)
-    s.maps[:] = rng.dirichlet([1] * 4, size=s.maps.shape[:2])
+    s.load_maps(rng.dirichlet([1] * 4, size=(6, 30)))
     s.poses[:] = rng.normal(size=(6, 3))
-    before_maps, before_poses = s.maps.copy(), s.poses.copy()
+    before_maps, before_poses = s.dense_maps(), s.poses.copy()
     drawn = np.array([2, 2, 2, 0, 5, 0])
-    parents = s._resample(drawn)
-    assert s.copies == 6 - len(set(drawn.tolist()))  # 3 copies, not 6
-    np.testing.assert_array_equal(s.maps, before_maps[parents])
-    np.testing.assert_array_equal(s.poses, before_poses[parents])
-    assert sorted(parents.tolist()) == sorted(drawn.tolist())
-    # survivors keep their slots
-    assert parents[0] == 0 and parents[2] == 2 and parents[5] == 5
+    s._resample(drawn)
+    assert s.copies == 0
+    np.testing.assert_array_equal(s.dense_maps(), before_maps[drawn])
+    np.testing.assert_array_equal(s.poses, before_poses[drawn])
 
 
 def test_conjunctive_and_dempster_give_identical_trajectories(small_run):
@@ -69,7 +101,7 @@ def test_never_observed_cells_stay_at_the_prior(small_run, rule):
         seen[c.cells[c.valid]] = True
         s.correct(small_run.scans[i])
     prior = G.bayesian_prior_map(1)[0] if rule == "bayesian" else G.vacuous_map(1)[0]
-    maps = s.maps[:, :-1]
+    maps = s.dense_maps().reshape(3, -1, 4)
     assert np.all(maps[:, ~seen] == prior)
     assert seen.sum() > 20
     if rule == "bayesian":
@@ -119,15 +151,72 @@ def test_reduction_to_probabilistic_fastslam(small_run):
         logodds = new
         np.testing.assert_allclose(w_evidential, weights, rtol=1e-9)
         drawn = L.resample_indices(weights, rng_b)
-        # the particle set is a multiset; arrange it as the filter does (survivors keep their slot,
-        # duplicates fill the slots of particles not drawn, in order) so the next noise draws match
-        counts = np.bincount(drawn, minlength=K)
-        slots = np.arange(K)
-        slots[counts == 0] = np.repeat(np.arange(K), np.maximum(counts - 1, 0))
-        assert sorted(slots.tolist()) == sorted(drawn.tolist())
-        poses, logodds = poses[slots], logodds[slots]
+        poses, logodds = poses[drawn], logodds[drawn]
         np.testing.assert_array_equal(slam.poses, poses)
-        np.testing.assert_allclose(slam.maps[:, :-1, G.OCC], 1 / (1 + np.exp(-logodds)), atol=1e-9)
+        np.testing.assert_allclose(slam.dense_maps().reshape(K, M, 4)[..., G.OCC], 1 / (1 + np.exp(-logodds)),
+                                   atol=1e-9)
+
+
+@pytest.mark.parametrize("rule", ["conjunctive", "dempster", "yager", "cautious"])
+def test_fast_step_equals_the_public_models(small_run, rule):
+    """The filter's step (tiles shared until written, cones cut 10 σ_z behind the reading, cones in
+    groups, the rules on channels) against a dense filter written with the public functions: full
+    cones (sonar_cones), importance_weight, inverse_model + discount_cells and combine_cells."""
+    K, sonar = 5, S.SonarModel()
+    slam = L.EvidentialFastSLAM(small_run.grid, K, rule, np.random.default_rng(21), start=small_run.poses[0],
+                                chunk_cells=700)   # small groups, so one step runs several of them
+    rng = np.random.default_rng(21)
+    M = small_run.grid.n_cells
+    maps = np.broadcast_to(G.vacuous_map(1), (K, M, 4)).copy()
+    poses = np.tile(small_run.poses[0], (K, 1))
+    copies = 0
+    for i in range(len(small_run.scans)):
+        slam.predict(small_run.controls_before(i))
+        w_fast = slam.correct(small_run.scans[i])
+        for u in small_run.controls_before(i):
+            poses = sample_motion(poses, u, small_run.dt, slam.motion, rng)
+        c = S.sonar_cones(poses, slam.mounts, slam.grid, sonar)
+        z = np.broadcast_to(np.minimum(small_run.scans[i], sonar.z_max), (K, 8))
+        rows = np.arange(K)[:, None, None]
+        cells = np.where(c.valid[..., None], maps[rows, c.cells], G.vacuous_map(1))
+        w = S.importance_weight(z, cells, c.mu, sonar, c.valid).prod(axis=1)
+        inv = S.discount_cells(S.inverse_model(z, c.mu, sonar, c.valid),
+                               np.where(c.valid, S.border_discount(c.bearing, sonar), 1.0))
+        new = G.combine_cells(cells, inv, rule)
+        maps[np.broadcast_to(rows, c.cells.shape)[c.valid], c.cells[c.valid]] = new[c.valid]   # disjoint cones
+        np.testing.assert_allclose(w_fast, w, rtol=1e-9)
+        drawn = L.resample_indices(w, rng)                 # the filter resamples at the end of its step
+        poses, maps = poses[drawn], maps[drawn]
+        np.testing.assert_array_equal(slam.poses, poses)
+        np.testing.assert_allclose(slam.dense_maps().reshape(K, M, 4), maps, atol=1e-9)
+        copies += K - len(set(drawn.tolist()))
+    # shared tiles were copied on write, far fewer cells than whole maps for the duplicates
+    tile_cells = slam.store.tile ** 2
+    assert 0 < slam.copies * tile_cells < copies * M
+
+
+def test_mapping_with_known_poses_and_scan_plausibility(small_run):
+    sonar = S.SonarModel()
+    m = L.map_from_known_poses(small_run, "conjunctive", n_scans=6)
+    # the same map by the public functions along the true poses
+    M = small_run.grid.n_cells
+    want = G.vacuous_map(M)
+    mounts = S._mounts(small_run.mounts, sonar)
+    for i in range(6):
+        c = S.sonar_cones(small_run.true_scan_poses[i][None], mounts, small_run.grid, sonar)
+        z = np.minimum(small_run.scans[i], sonar.z_max)[None]
+        v = c.valid
+        inv = S.discount_cells(S.inverse_model(z, c.mu, sonar, v), np.where(v, S.border_discount(c.bearing, sonar), 1.0))
+        want[c.cells[v]] = G.conjunctive_cells(want[c.cells[v]], inv[v])
+    np.testing.assert_allclose(m.reshape(M, 4), want, atol=1e-9)
+    # the weights of a few poses against that fixed map
+    poses = small_run.true_scan_poses[6] + np.array([[0, 0, 0], [0.3, 0, 0], [0, -0.4, 0.1]])
+    z = np.minimum(small_run.scans[6], sonar.z_max)
+    got = L.scan_plausibility(m, poses, small_run.scans[6], small_run.grid, small_run.mounts)
+    c = S.sonar_cones(poses, mounts, small_run.grid, sonar)
+    cells = np.where(c.valid[..., None], want[c.cells], G.vacuous_map(1))
+    ref = S.importance_weight(np.broadcast_to(z, (3, 8)), cells, c.mu, sonar, c.valid).prod(axis=1)
+    np.testing.assert_allclose(got, ref, rtol=1e-9)
 
 
 def test_bad_arguments():

@@ -124,29 +124,49 @@ def test_discount_cells_equals_ebf_discount():
     np.testing.assert_allclose(S.border_discount([0.0, 0.5 * m.half_angle, m.half_angle], m), [0, 0, m.border_discount])
 
 
-def test_sonar_cones_against_a_direct_scan_of_the_grid():
-    grid = G.GridSpec((40, 50), 0.2, origin=(-1.0, -2.0))
-    model = S.SonarModel(z_max=3.0)
-    mounts = S.eight_sonar_mounts()
-    rng = np.random.default_rng(9)
-    poses = np.column_stack([rng.uniform(-1, 9, 4), rng.uniform(-2, 6, 4), rng.uniform(-4, 4, 4)])
-    poses[0, :2] = [-0.9, -1.9]  # near a corner: cones cut by the grid border
-    cones = S.sonar_cones(poses, mounts, grid, model)
+def _direct_scan_check(grid, model, poses, mounts, cones, max_range=None):
     X, Y = grid.centers()
     for k, (x, y, phi) in enumerate(poses):
         dx, dy = X.ravel() - x, Y.ravel() - y
         d = np.hypot(dx, dy)
         for b, mount in enumerate(mounts):
             rel = (np.arctan2(dy, dx) - phi - mount + np.pi) % (2 * np.pi) - np.pi
-            want = np.flatnonzero((d <= model.z_max) & (np.abs(rel) <= model.half_angle) & (d > 0))
+            reach = model.z_max if max_range is None else min(model.z_max, max_range[b])
+            want = np.flatnonzero((d <= reach) & (np.abs(rel) <= model.half_angle) & (d > 0))
             v = cones.valid[k, b]
             got = cones.cells[k, b][v]
+            assert len(set(got.tolist())) == len(got)
             # the same set of cells (float32 geometry may disagree on a cell exactly at the border)
             diff = set(got.tolist()) ^ set(want.tolist())
-            border = [c for c in diff if abs(abs(rel[c]) - model.half_angle) < 1e-5 or abs(d[c] - model.z_max) < 1e-5]
+            border = [c for c in diff if abs(abs(rel[c]) - model.half_angle) < 1e-5 or abs(d[c] - reach) < 1e-5]
             assert len(diff) == len(border)
             np.testing.assert_allclose(cones.mu[k, b][v], d[got], atol=1e-5)
-            assert np.all(np.diff(d[got]) >= -1e-4)  # sorted by distance
+            assert np.all(np.diff(cones.mu[k, b][v]) >= 0)  # sorted by distance
             np.testing.assert_allclose(cones.bearing[k, b][v], rel[got], atol=1e-5)
+            assert np.all(cones.mu[k, b][~v] == np.inf) and np.all(cones.cells[k, b][~v] == 0)
+
+
+@pytest.mark.parametrize("shape, res, z_max", [
+    ((40, 50), 0.2, 3.0),      # candidate tables per axis direction
+    ((60, 70), 0.15, 5.0),     # the thesis' cells and range
+    ((120, 150), 0.01, 1.0),   # cells much smaller than the range: one table row, the whole disc
+])
+def test_sonar_cones_against_a_direct_scan_of_the_grid(shape, res, z_max):
+    grid = G.GridSpec(shape, res, origin=(-1.0, -2.0))
+    model = S.SonarModel(z_max=z_max)
+    mounts = S.eight_sonar_mounts()
+    rng = np.random.default_rng(9)
+    w, h = shape[1] * res, shape[0] * res
+    n = 8
+    poses = np.column_stack([rng.uniform(-1, w - 1, n), rng.uniform(-2, h - 2, n), rng.uniform(-4, 4, n)])
+    poses[0, :2] = [-1 + 0.1 * res, -2 + 0.1 * res]    # in a corner: cones cut by the grid border
+    poses[1, 2] = -np.pi + 7 * 2 * np.pi / 720           # axes exactly on the edges of direction bins
+    poses[2, :2] = -1 + 5 * res, -2 + 5 * res            # exactly on a cell corner
+    cones = S.sonar_cones(poses, mounts, grid, model)
+    _direct_scan_check(grid, model, poses, mounts, cones)
+    # cut cones: the cells within max_range, in the same order
+    cut = rng.uniform(0.2, 1.2, 8) * z_max
+    short = S.sonar_cones(poses, mounts, grid, model, max_range=cut)
+    _direct_scan_check(grid, model, poses, mounts, short, max_range=cut)
     with pytest.raises(ebf.EBFError, match="overlap"):
         S.sonar_cones(poses, [0.0, 0.3], grid, model)

@@ -48,6 +48,21 @@ def test_true_motion_is_the_thesis_motion_model(run1):
     assert np.all(np.abs(res.mean(0)) < 5 * sd / np.sqrt(n))
 
 
+def test_odometry_is_the_noise_free_motion_integrated(run1):
+    short = run1.truncated(30)
+    odo = short.odometry_poses()
+    pose, want = short.poses[0].copy(), []
+    for t in range(len(short.controls) + 1):      # the loop over g that the cumulative sums replace
+        if t in set(short.scan_steps.tolist()):
+            want.append(pose.copy())
+        if t < len(short.controls):
+            pose = motion_g(pose, short.controls[t], short.dt)
+    np.testing.assert_allclose(odo, np.array(want), atol=1e-12)
+    assert odo.shape == (30, 3) and np.array_equal(odo[0], short.poses[0])
+    # the true path drifts away from dead reckoning: the noise of Eq. (4.25) accumulates
+    assert np.hypot(*(odo[-1, :2] - short.true_scan_poses[-1, :2])) > 0
+
+
 def test_readings_are_the_closest_hit_plus_noise(run1):
     w = SW.world1(0.3)
     poses = run1.poses[run1.scan_steps[:200]]
