@@ -47,6 +47,7 @@ from .errors import EBFError
 from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, _normalized, bayesian_prior_map, combine_channels,
                       pignistic_occupancy, vacuous_map)
 from .motion import MotionModel, sample_motion
+from .particles import resample
 from .sonar import (SonarModel, _candidate_widths, _cone_geometry, _cone_rows, _inverse_kernel, _mounts,
                     _weight_kernel, border_discount, cause_plausibility, sonar_cones)
 
@@ -69,21 +70,13 @@ def resample_indices(weights, rng: np.random.Generator, method: str = "multinomi
 
     ``"multinomial"``: K independent draws (the thesis' importance resampling).
     ``"low_variance"``: one uniform offset and K evenly spaced pointers (systematic resampling),
-    which keeps every particle whose weight exceeds 1/K of the total.
+    which keeps every particle whose weight exceeds 1/K of the total. The same resampler as
+    Chapter 3's :func:`ebf.particles.resample` (there called ``"systematic"``).
     """
-    w = np.asarray(weights, dtype=float)
-    if w.ndim != 1 or not np.all(np.isfinite(w)) or np.any(w < 0) or not w.sum() > 0:
-        raise EBFError("resampling weights must be finite, non-negative and not all zero")
-    K = len(w)
-    c = np.cumsum(w)
-    c /= c[-1]
-    if method == "multinomial":
-        u = rng.random(K)
-    elif method == "low_variance":
-        u = (rng.random() + np.arange(K)) / K
-    else:
+    if method not in ("multinomial", "low_variance"):
         raise EBFError(f"unknown resampling method {method!r}; use 'multinomial' or 'low_variance'")
-    return np.minimum(np.searchsorted(c, u, side="right"), K - 1)
+    w = np.asarray(weights, dtype=float)
+    return resample(w, w.size, rng, "systematic" if method == "low_variance" else "multinomial")
 
 
 _CELL = np.dtype((np.void, 32))   # one cell, four float64 masses, as a single item
