@@ -345,17 +345,3 @@ def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quan
         right = np.where(np.arange(d) == d - 1, 0.0, np.clip(right, 0.0, 1.0))
         return np.clip(1.0 - left - right, 0.0, 1.0)
     raise EBFError(f"unknown method {method!r}; choose ml, laplace, idm, belmax_ordered or mcd_approx")
-
-
-def _interval_lower_batch(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
-    """:func:`_interval_lower` for a batch of interval vectors (..., d) -> (..., d+1, d+1)."""
-    d = lo.shape[-1]
-    zero = np.zeros(lo.shape[:-1] + (1,))
-    clo = np.concatenate((zero, np.cumsum(lo, axis=-1)), axis=-1)
-    cup = np.concatenate((zero, np.cumsum(up, axis=-1)), axis=-1)
-    i, k = np.meshgrid(np.arange(d + 1), np.arange(d + 1), indexing="ij")
-    hi, lw = np.minimum(k + 1, d), np.minimum(i, d)
-    inside = np.take(clo, hi, axis=-1) - np.take(clo, lw, axis=-1)  # np.take: much faster than 2-d fancy indexing
-    outside = cup[..., d:d + 1, None] - (np.take(cup, hi, axis=-1) - np.take(cup, lw, axis=-1))
-    P = np.clip(np.maximum(inside, 1 - outside), 0.0, 1.0)
-    return np.where(i <= k, P, 0.0)

@@ -533,9 +533,6 @@ class MassFunction(Mapping):
         return _m_to_dense(v, n, representation, self._exact)
 
     # -- representations for one set, by their definitions ----------------------
-    def _subset_of(self, mask: int) -> np.ndarray:
-        return (self._masks & ~np.int64(mask) if self._masks.dtype != object else np.array([int(x) & ~mask for x in self._masks], dtype=object)) == 0
-
     def _sum_where(self, cond: np.ndarray):
         return self._scalar(_sum(self._values[cond], self._exact))
 
