@@ -142,15 +142,15 @@ def importance_sampling_combination(samples: np.ndarray, likelihoods, rng: np.ra
     return compatible_sample(Xk, likelihoods, rng), np.exp(logw[ok] - logw[ok].max())
 
 
-def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.random.Generator
-                                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.random.Generator, *,
+                                   dense: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lines 4–16 of Fig. 5.3 for F observations at once, each combined with the same prior samples.
 
     Row f of ``likelihoods`` is l_f(x) = pl[x](z_f). For every pair (f, k) of an observation and a prior
     sample X^{[k]}: the log importance weight log pl[z_f](X^{[k]}) = log(1 − Π_{x∈X}(1 − l_f(x)))
     (line 4, Eq. 3.21–3.22) and, for the pairs of positive weight, a compatible sample X̃ ~ m[z_f, X^{[k]}]
-    (lines 5–15), all drawn by one call of :func:`ebf.particles.compatible_sample` with likelihood row
-    f for the samples of observation f (``which=``). Observation f alone gives the same distribution as
+    (lines 5–15), drawn as :func:`ebf.particles.compatible_sample` draws them with likelihood row f
+    for the samples of observation f (``which=``), on the distinct prior samples only. Observation f alone gives the same distribution as
     :func:`importance_sampling_combination` (``samples``, l_f). This is the inner loop of Fig. 5.4
     (lines 12–17) over every feature of an action. Memory and time O(F·K·|Θ|).
 
@@ -161,6 +161,9 @@ def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.ran
     likelihoods : array (F, |Θ|)
         One likelihood vector per observation, values in [0, 1].
     rng : numpy.random.Generator
+    dense : bool
+        With ``False``, ``compatible`` is given as the index pairs (rows, elements) of the true entries
+        of the (M, |Θ|) array (unordered), for sums over them without building the array.
 
     Returns
     -------
@@ -169,7 +172,7 @@ def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.ran
         observation of each row; ``log_w`` its log weight (not normalized). An observation with no
         row is impossible under every sample (the caller decides what that means).
     """
-    from .particles import compatible_sample
+    from .particles import _Members, _compatible, _log1m, _unique_rows
 
     _check_rng(rng)
     X = np.asarray(samples)
@@ -180,18 +183,17 @@ def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.ran
         raise LikelihoodError(f"likelihoods must have shape (F, |Θ| = {X.shape[1]}), one row per observation; got {L.shape}")
     if not np.all((L >= 0) & (L <= 1)):
         raise LikelihoodError("likelihoods pl[x](z) must lie in [0, 1]; rescale densities, e.g. divide by their maximum")
-    with np.errstate(divide="ignore"):
-        log1m = np.log1p(-L)  # (F, |Θ|); −inf where l = 1
-    one = np.isneginf(log1m)
-    Xf = X.astype(float)
-    # (F, K): Σ_{x∈X, l<1} log(1 − l_f(x)), a masked product (no −inf·0). np.einsum, not a BLAS matmul: these
-    # products are small and threaded BLAS is several times slower than one core when the machine is busy
-    S = np.einsum("fx,kx->fk", np.where(one, 0.0, log1m), Xf)
-    certain = np.einsum("fx,kx->fk", one.astype(float), Xf) > 0 if one.any() else np.zeros(S.shape, dtype=bool)  # pl = 1
-    with np.errstate(divide="ignore"):
-        logw = np.where(certain, 0.0, np.log(-np.expm1(S)))  # −inf where every l_f(x), x ∈ X, is 0
-    f, k = np.nonzero(np.isfinite(logw))  # row-major: f is non-decreasing
-    return compatible_sample(X[k], L, rng, which=f), logw[f, k], f
+    F, K = L.shape[0], X.shape[0]
+    first, inverse = _unique_rows(X)
+    # rows (f, k), observation-major; their cumulative sums of log(1 − l_f) give the weights and the draws
+    D = first.size
+    table = _Members(X[first], _log1m(L), np.tile(np.arange(D), F), np.repeat(np.arange(F, dtype=np.intp), D),
+                     (np.arange(F)[:, None] * D + inverse[None, :]).ravel())  # pair (f, d) has index f·D + d
+    logw = table.log_weights()
+    ok = np.isfinite(logw)  # −inf where every l_f(x), x ∈ X, is 0
+    if not ok.all():
+        table = table.subset(ok)
+    return _compatible(table, X[first], L, rng, dense=dense), logw[ok], table.which
 
 
 def weighted_samples_to_mass_function(frame, samples: np.ndarray, weights: np.ndarray) -> MassFunction:

@@ -34,7 +34,6 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import numpy as np
-import scipy.sparse as sp
 from scipy.special import logsumexp
 
 from .errors import EBFError, FrameMismatchError, LikelihoodError, TotalConflictError
@@ -42,6 +41,7 @@ from .frame import masks_to_bool
 from .inference import (gbt_log_normalizer, gbt_pignistic_entropy, log_likelihoods, quantized_focal_sets,
                         update_exact, weighted_samples_to_mass_function)
 from .mass import MassFunction
+from .particles import _unique_rows
 from .uncertainty import pignistic_entropy
 
 __all__ = [
@@ -140,7 +140,8 @@ def feature_distribution_sampled(belief: MassFunction, pl_u, size: int, rng: np.
     """
     P = _pl_u(belief, pl_u)
     X = samples if samples is not None else _draw(belief, size, rng, quantize)
-    p = _set_plausibilities(X, P).mean(axis=0)
+    first, inverse = _unique_rows(X)  # the samples repeat (quantized counts): evaluate each distinct set once
+    p = np.bincount(inverse, minlength=first.size) @ _set_plausibilities(X[first], P) / X.shape[0]
     if p.sum() <= 0:
         raise TotalConflictError("every feature is impossible under the sampled belief")
     return p / p.sum()
@@ -183,7 +184,7 @@ def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.
     expected = 0.0
     for lo in range(0, feats.size, per_call):
         zs = feats[lo:lo + per_call]
-        comp, logw, obs = importance_sampling_posteriors(X, P[:, zs].T, rng)
+        comp, logw, obs = importance_sampling_posteriors(X, P[:, zs].T, rng, dense=uncertainty is not None)
         if obs.size == 0:
             continue
         new_run = np.r_[True, obs[1:] != obs[:-1]]  # obs is non-decreasing: one run of rows per feature
@@ -191,11 +192,12 @@ def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.
         present = zs[obs[starts]]
         w = np.exp(logw - np.maximum.reduceat(logw, starts)[run])  # per feature, the largest weight is 1
         if uncertainty is None:
-            # BetP of each posterior (Eq. 2.83): Σ_k w_k X̃_k / |X̃_k| over the feature's rows, normalized;
-            # the sum over each run of rows is a sparse (features × rows) matrix times the samples
-            G = sp.csr_matrix((w / np.count_nonzero(comp, axis=1), np.arange(obs.size), np.r_[starts, obs.size]),
-                              shape=(starts.size, obs.size))
-            betp = G @ comp.astype(float)
+            # BetP of each posterior (Eq. 2.83): Σ_k w_k X̃_k / |X̃_k| over the feature's rows, normalized,
+            # summed over the true entries k·|Θ| + x of the compatible samples
+            N = X.shape[1]
+            row, x = comp
+            share = (w / np.bincount(row, minlength=obs.size))[row]
+            betp = np.bincount(run[row] * N + x, weights=share, minlength=starts.size * N).reshape(starts.size, N)
             betp /= betp.sum(axis=1, keepdims=True)
             with np.errstate(divide="ignore", invalid="ignore"):
                 u = -np.sum(np.where(betp > 0, betp * np.log2(betp), 0.0), axis=1)  # H_BetP in bits (Eq. 2.89)

@@ -256,29 +256,89 @@ def _log1m(lik: np.ndarray) -> np.ndarray:
 
 
 class _Members:
-    """The members of every sample as a sparse table: row k, element i, position within the row.
+    """Cumulative sums of log(1 − l) along the members of samples, for rows of samples of any size.
 
-    Products over a sample's elements are sums of log(1 − l) along the row; a per-row cumulative sum
-    on a (K, max |X̂|) array keeps tiny terms (1e-300) from being absorbed by other rows' totals.
+    A *pair* p is a distinct sample ``unique[pair_d[p]]`` with a likelihood row ``log1m[pair_f[p]]``;
+    row k of the table uses pair ``row_pair[k]``. The sums are computed once per pair (copies of a
+    sample with the same likelihoods share them) and every row reads its pair's. A pair's members are
+    listed in element order; pairs are grouped into buckets of sizes (2^(b−1), 2^b] and padded to the
+    bucket's width with a neutral element (log(1 − 0) = 0), so the work is at most twice the total
+    size of the samples, not |Θ| per sample, with at most log₂|Θ| + 2 buckets. Each pair has its own
+    cumulative sum, so a tiny term (1e-300) is never absorbed by another sample's total; np.cumsum adds
+    sequentially, so the sums are those of a dense cumulative sum with zeros at the non-members, bit
+    for bit.
     """
 
-    def __init__(self, flat: np.ndarray, log1m: np.ndarray):
-        K = flat.shape[0]
-        self.k, self.i = np.divmod(np.flatnonzero(flat), flat.shape[1])  # 2x faster than 2-d nonzero
-        self.counts = np.bincount(self.k, minlength=K)
-        self.starts = np.concatenate(([0], np.cumsum(self.counts)[:-1])).astype(np.int64)
-        self.pos = np.arange(self.k.size) - self.starts[self.k]
-        width = int(self.counts.max()) if K else 0
-        V = np.zeros((K, max(width, 1)))
+    def __init__(self, unique: np.ndarray, log1m: np.ndarray, pair_d: np.ndarray, pair_f: np.ndarray,
+                 row_pair: np.ndarray):
+        D, N = unique.shape
+        d, i = np.divmod(np.flatnonzero(unique), N)  # members, row-major: element order within a sample
+        sizes = np.bincount(d, minlength=D)
+        starts = np.cumsum(sizes) - sizes
+        i = np.append(i, N)  # i[starts + p] for p >= size reads the padding element
         # log(1 − l) is −inf only for l = 1; any value below log(2^-1074) gives the same products, and a
-        # finite one keeps the cumulative sums free of inf − inf
-        V[self.k, self.pos] = np.maximum(log1m[self.i], -1e4)
-        self.cum = np.cumsum(V, axis=1)  # log Π_{j ≤ position, j ∈ X̂} (1 − l_j)
-        self.total = self.cum[np.arange(K), np.maximum(self.counts - 1, 0)] * (self.counts > 0)
+        # finite one keeps the cumulative sums free of inf − inf. Column N is the padding element.
+        ext = np.zeros((log1m.shape[0], N + 1))
+        ext[:, :N] = np.maximum(log1m, -1e4)
+        bucket_d = np.searchsorted(1 << np.arange(max(N, 1).bit_length() + 1), sizes).astype(np.uint8)
+        self.pair_d, self.pair_f, self.pair_size = pair_d, pair_f, sizes[pair_d]
+        self.bucket = bucket_d[pair_d]
+        self.pair_total = np.zeros(pair_d.size)
+        self.local = np.zeros(pair_d.size, dtype=np.intp)  # a pair's index within its bucket
+        self.tables = {}  # bucket -> (members (P_b, width) padded with N, cumulative sums (P_b, width))
+        local_d = np.zeros(D, dtype=np.intp)
+        for b, ps in _split(self.bucket).items():
+            ds = np.flatnonzero(bucket_d == b)
+            local_d[ds] = np.arange(ds.size)
+            self.local[ps] = np.arange(ps.size)
+            p = np.arange(min(1 << b, max(N, 1)))
+            members = i[np.where(p < sizes[ds, None], starts[ds, None] + p, i.size - 1)]
+            E = members[local_d[pair_d[ps]]]
+            # log Π_{j ≤ position, j ∈ X̂} (1 − l_j); flat takes are several times faster than 2-d fancy indexing
+            terms = np.take(ext[0], E) if ext.shape[0] == 1 else np.take(ext, pair_f[ps, None] * (N + 1) + E)
+            cum = np.cumsum(terms, axis=1)
+            self.pair_total[ps] = cum[:, -1]
+            self.tables[b] = (E, cum)
+        self.pair_em1 = np.expm1(self.pair_total)  # −(1 − Π (1 − l)) = −pl[z](X̂) of every pair
+        self._set_rows(row_pair)
+
+    def _set_rows(self, row_pair: np.ndarray) -> None:
+        self.row_pair = row_pair
+        # (row indices, their pairs' indices within the bucket, the bucket's members and sums)
+        self.groups = [(r, self.local[row_pair[r]], *self.tables[b]) for b, r in _split(self.bucket[row_pair]).items()]
+
+    @property
+    def rows(self) -> np.ndarray:
+        """The distinct sample of every row."""
+        return self.pair_d[self.row_pair]
+
+    @property
+    def which(self) -> np.ndarray:
+        """The likelihood row of every row."""
+        return self.pair_f[self.row_pair]
+
+    def any_impossible(self) -> bool:
+        """Whether some row has pl[z](X̂) = 0 (every likelihood of its members is 0)."""
+        return bool((self.pair_total == 0)[self.row_pair].any())
 
     def log_weights(self) -> np.ndarray:
         with np.errstate(divide="ignore"):
-            return np.log(-np.expm1(self.total))  # log(1 − Π (1 − l)), −inf if every l is 0 (Eq. 3.22)
+            return np.log(-self.pair_em1)[self.row_pair]  # log(1 − Π (1 − l)), −inf if every l is 0 (Eq. 3.22)
+
+    def subset(self, keep: np.ndarray) -> "_Members":
+        """The table of the rows where ``keep`` (bool, one per row) is true, in their order."""
+        out = object.__new__(_Members)
+        out.__dict__.update(self.__dict__)
+        out._set_rows(self.row_pair[keep])
+        return out
+
+
+def _split(keys: np.ndarray) -> dict[int, np.ndarray]:
+    """Indices grouped by a small non-negative integer key, as {key: ascending indices}.
+
+    One comparison pass per present key (at most log₂|Θ| + 2 here) is ~3x faster than a stable sort.
+    """
+    return {int(b): np.flatnonzero(keys == b) for b in np.flatnonzero(np.bincount(keys))}
 
 
 def importance_log_weights(samples: np.ndarray, likelihoods) -> np.ndarray:
@@ -288,7 +348,8 @@ def importance_log_weights(samples: np.ndarray, likelihoods) -> np.ndarray:
     """
     X = _flat(samples)
     lik = _likelihoods(likelihoods, X.shape[1])
-    return _Members(X, _log1m(lik)).log_weights()
+    first, rows = _unique_rows(X)
+    return _shared_table(X[first], lik, rows).log_weights()
 
 
 def _unique_rows(flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -309,69 +370,81 @@ def _unique_rows(flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return first.astype(np.int64), inverse.reshape(K).astype(np.int64)
 
 
-def _compatible(table: _Members, unique: np.ndarray, rows: np.ndarray, lik: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """One compatible sample for each entry of ``rows`` (indices of distinct samples, repeats allowed)."""
-    K, N = rows.size, unique.shape[1]
-    S = table.total[rows]
+def _compatible(table: _Members, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator, *,
+                dense: bool = True) -> np.ndarray:
+    """One compatible sample for every row of ``table``: X̃ ~ m[z_k, X̂] with X̂ = unique[rows[k]] and
+    l = lik[which[k]] (``lik`` is (F, |Θ|)). A (K, |Θ|) boolean array, or with ``dense=False`` the flat
+    (row, element) index pairs (k, x) of its true entries (in no particular order), for callers that only
+    sum over them.
+
+    Random numbers: one uniform per row for the first included element c, then, for sparse samples,
+    one per member after c in row-major order, or, for dense ones, one per (row, element). They do not
+    depend on how the rows are grouped, so every calling convention of :func:`compatible_sample` gives
+    the same draws for the same rows and likelihoods.
+    """
+    K, N = table.row_pair.size, unique.shape[1]
     u = rng.random(K)
-    # c = first member with 1 − Π_{j≤c}(1 − l_j) > u (1 − Π_{X̂}(1 − l_j))  ⟺  cum_c < log(1 − u (1 − e^S))
-    with np.errstate(divide="ignore"):
-        threshold = np.log1p(u * np.expm1(S))
-    c = np.argmax(table.cum[rows] < threshold[:, None], axis=1)
-    first = table.starts[rows] + c
-    ic = table.i[first]  # the element x_c; members are in element order, so "after c" means index > ic
+    c = np.zeros(K, dtype=np.intp)
+    ic = np.zeros(K, dtype=np.intp)  # the element x_c
+    n_after = np.zeros(K, dtype=np.intp)
+    for r, pl, E, cum in table.groups:
+        w = E.shape[1]
+        if w == 1:  # a single member is always c
+            ic[r] = E[pl, 0]
+            continue
+        # c = first member with 1 − Π_{j≤c}(1 − l_j) > u (1 − Π_{X̂}(1 − l_j))  ⟺  cum_c < log(1 − u (1 − e^S));
+        # if rounding leaves no member below the threshold, argmax gives the first member
+        threshold = np.log1p(u[r] * table.pair_em1[table.row_pair[r]])
+        cr = np.argmax(cum[pl] < threshold[:, None], axis=1)
+        c[r] = cr
+        ic[r] = np.take(E, pl * w + cr)
+        n_after[r] = table.pair_size[table.row_pair[r]] - cr - 1
     # members after c enter independently with probability l (Eq. 3.37)
-    n_after = table.counts[rows] - c - 1
     total = int(n_after.sum())
-    if total > K * N // 8:  # dense samples: one uniform per (sample, element) is cheaper than gathering
-        out = unique[rows] & (rng.random((K, N)) < lik) & (np.arange(N)[None, :] > ic[:, None])
-    else:
-        offsets = np.repeat(first + 1 - (np.cumsum(n_after) - n_after), n_after)
-        members = np.arange(total) + offsets
-        cand = table.i[members]
-        keep = rng.random(total) < lik[cand]
-        out = np.zeros((K, N), dtype=bool)
-        out[np.repeat(np.arange(K), n_after)[keep], cand[keep]] = True
-    out[np.arange(K), ic] = True
+    if total > K * N // 8:  # dense samples: one uniform per (row, element) is cheaper than gathering
+        L = lik[0] if lik.shape[0] == 1 else lik[table.which]
+        after = np.arange(N)[None, :] > ic[:, None]
+        out = unique[table.rows] & ((rng.random((K, N)) < L) & after | (np.arange(N)[None, :] == ic[:, None]))
+        return out if dense else np.divmod(np.flatnonzero(out), N)
+    U = rng.random(total)
+    first_u = np.cumsum(n_after) - n_after  # row k's members after c use U[first_u[k]], U[first_u[k] + 1], ...
+    picked = [np.arange(0, K * N, N) + ic]  # flat indices k·|Θ| + x of the true entries
+    shared = lik.shape[0] == 1
+    for r, pl, E, cum in table.groups:
+        w = E.shape[1]
+        na = n_after[r]
+        tot = int(na.sum())
+        if tot == 0:
+            continue
+        # one entry per member after c, row by row: each row has a run of na consecutive positions (and
+        # uniforms), so an index is a per-row base repeated along the run plus 0, 1, 2, ... overall
+        run0 = np.cumsum(na) - na
+        t = np.arange(tot)
+        el = np.take(E, np.repeat(pl * w + c[r] + 1 - run0, na) + t)
+        lk = el if shared else np.repeat(table.pair_f[table.row_pair[r]] * N, na) + el
+        keep = U[np.repeat(first_u[r] - run0, na) + t] < np.take(lik, lk)
+        picked.append((np.repeat(r * N, na) + el)[keep])
+    picked = np.concatenate(picked)
+    if not dense:
+        return np.divmod(picked, N)
+    out = np.zeros((K, N), dtype=bool)
+    out.reshape(-1)[picked] = True  # flat indices: much faster than 2-d fancy indexing
     return out
 
 
-def _compatible_per_sample(flat: np.ndarray, lik: np.ndarray, which: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """:func:`_compatible` with likelihood row ``lik[which[k]]`` for sample k, on dense (K, |Θ|) arrays.
+def _shared_table(unique: np.ndarray, lik: np.ndarray, rows: np.ndarray) -> _Members:
+    """The table of rows unique[rows[k]] that all use the one likelihood vector ``lik``."""
+    D = unique.shape[0]
+    return _Members(unique, _log1m(lik)[None], np.arange(D), np.zeros(D, dtype=np.intp), rows)
 
-    The per-sample likelihoods are K·|Θ| numbers, so dense work costs no more than reading them. The
-    random numbers are drawn exactly as in :func:`_compatible` (one uniform per sample for c, then one
-    per later member, or one per (sample, element) for dense samples), and a cumulative sum padded
-    with zeros equals the sum over the members, so with every row equal to l the draws are those of
-    the shared-likelihood path.
-    """
-    K, N = flat.shape
-    log1m = np.maximum(_log1m(lik), -1e4)  # finite, as in _Members; once per distinct row
-    cum = np.cumsum(log1m[which] * flat, axis=1)  # log Π_{j ≤ i, j ∈ X̂} (1 − l_j); log1m is finite, so no nan
-    S = cum[:, -1] if N else np.zeros(K)
-    if (S == 0).any():
+
+def _checked_compatible(table: _Members, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    if table.any_impossible():
         raise TotalConflictError(
             "a proposal sample has plausibility pl[z](X̂) = 0 (every likelihood in it is 0), so m[z, X̂] is undefined; "
             "drop it first (its importance weight is 0)"
         )
-    u = rng.random(K)
-    with np.errstate(divide="ignore"):
-        threshold = np.log1p(u * np.expm1(S))
-    ic = np.argmax(cum < threshold[:, None], axis=1)  # cum only falls at members: ic is the element x_c (Eq. 3.40)
-    none = ~(S < threshold)  # rounding left no index below the threshold: the first member, as _compatible does
-    if none.any():
-        ic[none] = np.argmax(flat[none], axis=1)
-    after = flat & (np.arange(N)[None, :] > ic[:, None])  # members after c, each in with probability l (Eq. 3.37)
-    total = int(np.count_nonzero(after))
-    if total > K * N // 8:
-        out = after & (rng.random((K, N)) < lik[which])
-    else:
-        k, i = np.divmod(np.flatnonzero(after), N)  # row-major, the member order of _compatible
-        keep = rng.random(total) < lik[which[k], i]
-        out = np.zeros((K, N), dtype=bool)
-        out[k[keep], i[keep]] = True
-    out[np.arange(K), ic] = True
-    return out
+    return _compatible(table, unique, lik, rng)
 
 
 def compatible_sample(samples: np.ndarray, likelihoods, rng: np.random.Generator, *, which=None) -> np.ndarray:
@@ -429,17 +502,11 @@ def compatible_sample(samples: np.ndarray, likelihoods, rng: np.random.Generator
         lik = lik.reshape(F, N)
         if not np.all((lik >= 0) & (lik <= 1)):
             raise LikelihoodError("likelihoods pl[x](z) must lie in [0, 1]; rescale densities, e.g. divide by their maximum")
-        return _compatible_per_sample(flat, lik, idx, rng).reshape(X.shape)
+        table = _Members(flat, _log1m(lik), np.arange(K), idx.astype(np.intp), np.arange(K))
+        return _checked_compatible(table, flat, lik, rng).reshape(X.shape)
     lik = _likelihoods(lik, N)
     first, rows = _unique_rows(flat)
-    unique = flat[first]
-    table = _Members(unique, _log1m(lik))
-    if (table.total == 0).any():
-        raise TotalConflictError(
-            "a proposal sample has plausibility pl[z](X̂) = 0 (every likelihood in it is 0), so m[z, X̂] is undefined; "
-            "drop it first (its importance weight is 0)"
-        )
-    return _compatible(table, unique, rows, lik, rng).reshape(X.shape)
+    return _checked_compatible(_shared_table(flat[first], lik, rows), flat[first], lik[None], rng).reshape(X.shape)
 
 
 def resample(weights, size: int, rng: np.random.Generator, method: str = "multinomial") -> np.ndarray:
@@ -499,25 +566,23 @@ def correct_samples(samples: np.ndarray, likelihoods, rng: np.random.Generator, 
     flat = _flat(X)
     K, N = flat.shape
     lik = _likelihoods(likelihoods, N)
-    log1m = _log1m(lik)
     first, inverse = _unique_rows(flat)
     unique = flat[first]
-    table = _Members(unique, log1m)
-    logw = table.log_weights()[inverse]
+    table = _shared_table(unique, lik, inverse)
+    logw = table.log_weights()
     ok = np.flatnonzero(np.isfinite(logw))
     if ok.size == 0:
         if on_total_conflict == "vacuous" and (lik > 0).any():
             unique = np.ones((1, N), dtype=bool)
-            inverse = np.zeros(K, dtype=np.int64)
-            table = _Members(unique, log1m)
-            logw = table.log_weights()[inverse]
+            table = _shared_table(unique, lik, np.zeros(K, dtype=np.intp))
+            logw = table.log_weights()
             ok = np.arange(K)
         else:
             raise TotalConflictError(
                 "every proposal sample has importance weight pl[z](X̂) = 0: the observation contradicts all samples; "
                 "use on_total_conflict='vacuous' to re-seed with Θ (Sect. 3.7) or more samples"
             )
-    compatible = _compatible(table, unique, inverse[ok], lik, rng)
+    compatible = _compatible(table if ok.size == K else table.subset(ok), unique, lik[None], rng)
     w = np.exp(logw[ok] - logw[ok].max())
     idx = resample(w, K if size is None else size, rng, method)
     return compatible[idx].reshape((idx.size, *X.shape[1:]))

@@ -143,6 +143,25 @@ def test_importance_sampling_posteriors_each_observation_converges_to_exact():
         I.importance_sampling_posteriors(X, liks, 0)
 
 
+def test_importance_sampling_posteriors_index_pairs_are_the_dense_draws():
+    """``dense=False`` gives the true entries of the very array ``dense=True`` draws with the same seed,
+    also with observations impossible under some samples (rows dropped) and samples of many sizes."""
+    rng = np.random.default_rng(8)
+    X = rng.random((300, 12)) < rng.uniform(0.05, 0.9, size=(300, 1))  # sizes from 1 to 12 (all buckets)
+    X[np.arange(300), rng.integers(0, 12, 300)] = True
+    X[150:] = X[rng.integers(0, 150, 150)]  # duplicates
+    L = rng.random((5, 12)) * (rng.random((5, 12)) < 0.7)
+    L[4] = 0.0
+    L[4, 3] = 0.5  # possible only under the samples containing element 3
+    comp, logw, obs = I.importance_sampling_posteriors(X, L, np.random.default_rng(9))
+    (row, x), logw2, obs2 = I.importance_sampling_posteriors(X, L, np.random.default_rng(9), dense=False)
+    assert np.array_equal(logw, logw2) and np.array_equal(obs, obs2)
+    assert (obs == 4).sum() == X[:, 3].sum()
+    pairs = np.zeros_like(comp)
+    pairs[row, x] = True
+    assert np.array_equal(pairs, comp) and row.size == comp.sum()
+
+
 def test_importance_sampling_errors():
     F = ebf.Frame("abc")
     prior = ebf.MassFunction(F, {"a": 0.5, "b": 0.5})

@@ -140,6 +140,21 @@ def test_monte_carlo_gain_in_batches_of_features(monkeypatch):
         assert abs(reps.mean() - exact) <= 5 * se + 4 / K
 
 
+def test_monte_carlo_gain_fast_pignistic_path_equals_the_mass_function_path():
+    """With U = H_BetP, the default path reads BetP off the index pairs of the compatible samples; passing
+    U explicitly builds every posterior mass function (line 16 of Fig. 5.3). Same seed, same draws:
+    the two gains agree to rounding."""
+    rng = np.random.default_rng(10)
+    F = ebf.Frame("abcdef")
+    belief = _belief(F, rng, focal=12)
+    pl_u = rng.random((6, 7)) * (rng.random((6, 7)) < 0.8)
+    pl_u[:, 0] = 0.3
+    for seed in range(3):
+        fast = G.expected_gain_sampled(belief, pl_u, 500, np.random.default_rng(seed))
+        slow = G.expected_gain_sampled(belief, pl_u, 500, np.random.default_rng(seed), uncertainty=ebf.pignistic_entropy)
+        assert abs(fast - slow) < 1e-9, seed
+
+
 def test_choose_action_never_repeats():
     g = np.array([0.1, 0.5, 0.5, 0.2])
     assert G.choose_action(g) == 1

@@ -143,6 +143,51 @@ def test_compatible_sample_per_sample_equal_rows_give_the_shared_draws():
     assert per.shape == S.shape and np.array_equal(per, compatible_sample(S, lik, np.random.default_rng(1)))
 
 
+def _compatible_reference(X, L, which, rng):
+    """Fig. 3.6 with the documented random numbers, one row at a time: a uniform per row picks the first
+    member c by inverting P(c <= i) (in log space); then one uniform per member after c, row by row."""
+    K, N = X.shape
+    u = rng.random(K)
+    firsts, afters = [], []
+    for k in range(K):
+        members = np.flatnonzero(X[k])
+        with np.errstate(divide="ignore"):
+            cum = np.cumsum(np.maximum(np.log1p(-L[which[k]][members]), -1e4))
+        c = int(np.argmax(cum < np.log1p(u[k] * np.expm1(cum[-1]))))
+        firsts.append(members[c])
+        afters.append(members[c + 1:])
+    assert sum(a.size for a in afters) <= K * N // 8  # the sparse branch
+    U = rng.random(sum(a.size for a in afters))
+    out = np.zeros((K, N), dtype=bool)
+    i = 0
+    for k, (c, after) in enumerate(zip(firsts, afters)):
+        out[k, c] = True
+        out[k, after] = U[i:i + after.size] < L[which[k]][after]
+        i += after.size
+    return out
+
+
+def test_compatible_sample_equals_a_row_by_row_reference():
+    """The vectorised sampler (samples grouped by size into padded buckets, sums shared by copies)
+    draws exactly what the row-by-row reference draws, for samples of every size from 1 to |Θ|."""
+    r = np.random.default_rng(14)
+    N, K = 64, 400
+    sizes = np.minimum(r.geometric(0.25, K), N)
+    sizes[:7] = [1, 2, 3, 4, 5, 33, 64]  # every bucket, including the full frame
+    X = np.zeros((K, N), dtype=bool)
+    for k, s in enumerate(sizes):
+        X[k, r.choice(N, s, replace=False)] = True
+    X[300:] = X[r.integers(0, 300, 100)]  # copies share their sums
+    L = r.random((3, N)) * (r.random((3, N)) < 0.9)
+    L[:, r.integers(0, N, 5)] = 1.0  # certain elements (log(1 − l) = −inf)
+    L[L == 0] = 1e-3  # keep every sample possible
+    which = r.integers(0, 3, K)
+    got = compatible_sample(X, L, np.random.default_rng(15), which=which)
+    assert np.array_equal(got, _compatible_reference(X, L, which, np.random.default_rng(15)))
+    got = compatible_sample(X, L[1], np.random.default_rng(16))
+    assert np.array_equal(got, _compatible_reference(X, L, np.ones(K, int), np.random.default_rng(16)))
+
+
 def test_compatible_sample_per_sample_errors():
     X = np.array([[True, False], [True, True], [False, True]])
     rng = np.random.default_rng(0)
