@@ -20,7 +20,7 @@ from .bayes_particles import *  # noqa
 from . import gridmap, sonar, motion, slam  # noqa: E402,F401
 from .gridmap import GridSpec, vacuous_map, combine_cells, normalized_cells, pignistic_occupancy, map_to_rgb  # noqa: E402,F401
 from .sonar import SonarModel, importance_weight, inverse_model, sonar_cones  # noqa: E402,F401
-from .motion import MotionModel, motion_g, sample_motion  # noqa: E402,F401
+from .motion import MotionModel, motion_g, sample_motion, sample_paths  # noqa: E402,F401
 from .slam import EvidentialFastSLAM, run_slam, map_accuracy, position_errors  # noqa: E402,F401
 # Chapter 5: belief functions from data, evidential inference, information gain, active recognition
 from . import learning, inference, information_gain, recognition  # noqa: E402,F401

@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import EBFError
 
-__all__ = ["MotionModel", "motion_g", "sample_motion", "motion_density", "wrap_angle"]
+__all__ = ["MotionModel", "motion_g", "sample_motion", "sample_paths", "motion_density", "wrap_angle"]
 
 
 def wrap_angle(a):
@@ -90,6 +90,44 @@ def sample_motion(poses, control, dt: float, model: MotionModel, rng: np.random.
     mean = motion_g(poses, control, dt)
     scale = np.sqrt(np.array([model.sigma_x ** 2, model.sigma_y ** 2, model.sigma_phi ** 2]) * dt)
     return mean + rng.standard_normal(mean.shape) * scale
+
+
+def sample_paths(start, controls, dt: float, model: MotionModel, n_paths: int, rng: np.random.Generator) -> np.ndarray:
+    """``n_paths`` paths x_{0:T} drawn from the motion model alone (Eq. 4.25–4.28), all at once.
+
+    The draws are those of T calls of :func:`sample_motion` on ``n_paths`` poses with the same
+    ``rng`` (one (n, 3) block of normals per control), but computed as cumulative sums over time:
+    the heading after control t is φ₀ + Σ_{i≤t}(ω_i Δt + ε_φ,i), and step t translates along the
+    heading before its noise, φ_{t−1} + ω_t Δt (g turns, then drives, Eq. 4.24).
+
+    This is the path a particle filter follows when its weights carry no information: its most
+    likely particle is one such path, whose error is about √2 times the error of dead reckoning
+    (the true path and the sampled one each add independent noise of the same size to g).
+
+    Returns
+    -------
+    array (T + 1, n_paths, 3)
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise EBFError("pass a numpy.random.Generator as rng (np.random.default_rng(seed))")
+    if int(n_paths) < 1:
+        raise EBFError(f"n_paths must be at least 1, got {n_paths!r}")
+    start = np.asarray(start, dtype=float)
+    u = np.asarray(controls, dtype=float).reshape(-1, 2)
+    if start.shape != (3,):
+        raise EBFError(f"start must be one pose (x, y, φ), got shape {start.shape}")
+    scale = np.sqrt(np.diag(model.covariance(dt)))
+    eps = rng.standard_normal((u.shape[0], int(n_paths), 3)) * scale
+    turn = np.cumsum(u[:, 1] * dt)[:, None]                       # Σ_{i≤t} ω_i Δt
+    noise_phi = np.cumsum(eps[..., 2], axis=0)                      # Σ_{i≤t} ε_φ,i
+    heading = start[2] + turn + np.vstack((np.zeros((1, int(n_paths))), noise_phi[:-1]))  # φ_{t−1} + ω_t Δt
+    step = u[:, :1] * dt
+    x = start[0] + np.cumsum(np.cos(heading) * step + eps[..., 0], axis=0)
+    y = start[1] + np.cumsum(np.sin(heading) * step + eps[..., 1], axis=0)
+    out = np.empty((u.shape[0] + 1, int(n_paths), 3))
+    out[0] = start
+    out[1:, :, 0], out[1:, :, 1], out[1:, :, 2] = x, y, start[2] + turn + noise_phi
+    return out
 
 
 def motion_density(pose, previous, control, dt: float, model: MotionModel) -> np.ndarray:

@@ -67,3 +67,35 @@ def test_rng_and_parameters_are_checked():
     with pytest.raises(ebf.EBFError, match="sigma_x"):
         MotionModel(sigma_x=-1)
     np.testing.assert_allclose(wrap_angle([np.pi, -np.pi, 3 * np.pi / 2]), [-np.pi, -np.pi, -np.pi / 2])
+
+
+def test_sample_paths_equal_repeated_sample_motion():
+    """The vectorised paths are the loop of sample_motion with the same random numbers (to rounding)."""
+    r = np.random.default_rng(21)
+    controls = np.column_stack((r.uniform(0, 0.8, 400), r.normal(0, 0.6, 400)))
+    start = np.array([1.0, -2.0, 0.3])
+    model = MotionModel(sigma_x=0.05, sigma_y=0.02, sigma_phi=0.1)
+    paths = ebf.sample_paths(start, controls, 0.015, model, 7, np.random.default_rng(22))
+    rng = np.random.default_rng(22)
+    P = np.tile(start, (7, 1))
+    assert paths.shape == (401, 7, 3) and np.array_equal(paths[0], P)
+    for t, u in enumerate(controls, start=1):
+        P = sample_motion(P, u, 0.015, model, rng)
+        np.testing.assert_allclose(paths[t], P, rtol=0, atol=1e-9)
+
+
+def test_sample_paths_spread_grows_with_time():
+    """Standing still (v = ω = 0), each coordinate is a random walk: variance σ² T Δt (Eq. 4.27).
+    Sample variances of 4000 paths lie within 5 standard errors (sd of s² = σ² √(2/(n−1)))."""
+    n, T, dt = 4000, 200, 0.015
+    model = MotionModel()
+    end = ebf.sample_paths(np.zeros(3), np.zeros((T, 2)), dt, model, n, np.random.default_rng(23))[-1]
+    for j, sigma in enumerate((model.sigma_x, model.sigma_y, model.sigma_phi)):
+        var = sigma ** 2 * T * dt
+        assert abs(end[:, j].var(ddof=1) - var) <= 5 * var * np.sqrt(2 / (n - 1))
+    with pytest.raises(ebf.EBFError, match="Generator"):
+        ebf.sample_paths(np.zeros(3), np.zeros((3, 2)), dt, model, 2, 0)
+    with pytest.raises(ebf.EBFError, match="n_paths"):
+        ebf.sample_paths(np.zeros(3), np.zeros((3, 2)), dt, model, 0, np.random.default_rng(0))
+    with pytest.raises(ebf.EBFError, match="start"):
+        ebf.sample_paths(np.zeros(2), np.zeros((3, 2)), dt, model, 2, np.random.default_rng(0))
