@@ -72,7 +72,7 @@ def _flat(samples) -> np.ndarray:
         raise SubsetError(f"samples must be a boolean array of shape (K, ...state shape), got dtype {X.dtype}")
     if X.ndim < 2:
         raise SubsetError(f"samples must have shape (K, ...state shape), got shape {X.shape}")
-    return X.reshape(X.shape[0], -1)
+    return X.reshape(X.shape[0], int(np.prod(X.shape[1:])))  # not -1: that is ambiguous for K = 0
 
 
 def _weights(weights, K: int) -> np.ndarray:

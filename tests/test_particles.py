@@ -457,3 +457,18 @@ def test_bayesian_particle_filter_one_step_matches_bayes_filter():
         bpf_correct(np.zeros(10, dtype=int), np.array([0.0, 1, 1, 1, 1]), rng)
     same = bpf_update(x, lambda s, r: s, np.ones(n), np.random.default_rng(0), method="systematic")
     assert np.array_equal(np.sort(same), np.sort(x))  # systematic resampling with equal weights keeps every particle
+
+
+def test_compatible_sample_edge_cases():
+    """No samples: empty results of the right shape; samples over an empty state: pl = 0, a clear error;
+    an impossible observation for every sample: no posterior rows."""
+    rng = np.random.default_rng(0)
+    assert compatible_sample(np.zeros((0, 5), dtype=bool), np.full(5, 0.5), rng).shape == (0, 5)
+    assert compatible_sample(np.zeros((0, 2, 3), dtype=bool), np.full((0, 6), 0.5), rng, which=np.zeros(0, int)).shape == (0, 2, 3)
+    assert importance_log_weights(np.zeros((0, 5), dtype=bool), np.full(5, 0.5)).shape == (0,)
+    with pytest.raises(ebf.TotalConflictError):
+        compatible_sample(np.zeros((3, 0), dtype=bool), np.zeros(0), rng)
+    assert compatible_sample(np.ones((3, 1), dtype=bool), [0.3], rng).all()  # a singleton is its own compatible set
+    from ebf.inference import importance_sampling_posteriors
+    comp, logw, obs = importance_sampling_posteriors(np.ones((4, 3), dtype=bool), np.zeros((2, 3)), rng)
+    assert comp.shape == (0, 3) and logw.size == 0 and obs.size == 0
