@@ -91,6 +91,35 @@ def test_conjunctive_and_dempster_give_identical_trajectories(small_run):
     assert a.map[..., G.EMPTY].max() > 0.05 and b.map[..., G.EMPTY].max() == 0
 
 
+def test_resampling_only_below_the_ess_threshold(small_run):
+    """With ``ess_threshold`` the log weights add up over the steps and the particles are resampled
+    (and the sums reset) exactly at the steps where ESS < threshold·K; without it, at every step."""
+    K = 6
+    for threshold in (None, 0.9, 1e-9):
+        s = L.EvidentialFastSLAM(small_run.grid, K, "conjunctive", np.random.default_rng(8), start=small_run.poses[0],
+                                 mounts=small_run.mounts, dt=small_run.dt, ess_threshold=threshold)
+        total, resampled = np.zeros(K), []
+        for i in range(len(small_run.scans)):
+            s.predict(small_run.controls_before(i))
+            w_step = s.correct(small_run.scans[i])
+            total = total + np.log(w_step)
+            w = np.exp(total - total.max())
+            due = threshold is None or L.effective_sample_size(w) < threshold * K
+            resampled.append(due)
+            if not due:  # no resampling: every particle is its own parent
+                assert np.array_equal(s.history_parents[-1], np.arange(K))
+            else:
+                total = np.zeros(K)
+            np.testing.assert_allclose(s.log_weights, total, atol=1e-9)
+            np.testing.assert_allclose(s.last_weights, w / w.sum(), atol=1e-12)
+        if threshold is None:
+            assert all(resampled)
+        elif threshold == 1e-9:
+            assert not any(resampled)  # never: every particle keeps its own lineage
+        else:
+            assert 0 < sum(resampled) < len(small_run.scans)  # some steps, not all (the test has teeth)
+
+
 @pytest.mark.parametrize("rule", ["conjunctive", "yager", "cautious", "bayesian"])
 def test_never_observed_cells_stay_at_the_prior(small_run, rule):
     s = L.EvidentialFastSLAM(small_run.grid, 3, rule, np.random.default_rng(4), start=small_run.poses[0])
