@@ -100,7 +100,9 @@ def timed_filter_runs(n: int, sample_counts, runs: int, rng: np.random.Generator
     For each of ``runs`` simulated sequences, ``steps`` updates (prediction + correction) of the exact
     filter (if ``exact``) and of the evidential particle filter for every K in ``sample_counts``,
     all from the vacuous prior. Returns mean wall time per ``steps`` updates (seconds; ``time_min``
-    is the fastest run, a measure robust to other load on the machine), and — when
+    is the fastest run), the particle filter's CPU time of the fastest run (``cpu_min``: the time the
+    measuring thread itself computed, which other processes competing for the cores do not inflate
+    — unlike wall time, which can double when the cores are shared), and — when
     the exact filter runs — the mean Euclidean error ‖m̂ − m‖ after each update, averaged over the
     updates and runs, its standard error, and for reference the root-mean-square error that K
     i.i.d. draws from the exact mass function would have (``iid_rms``).
@@ -109,6 +111,7 @@ def timed_filter_runs(n: int, sample_counts, runs: int, rng: np.random.Generator
     tr = focal_set_transition(n, p_min)
     F = frame(n)
     times = {"exact": [], **{K: [] for K in sample_counts}}
+    cpu = {K: [] for K in sample_counts}
     errors = {K: [] for K in sample_counts}
     iid = {K: [] for K in sample_counts}
     runs_liks = [simulate(n, steps, rng, p_min).likelihoods() for _ in range(runs)]
@@ -120,10 +123,11 @@ def timed_filter_runs(n: int, sample_counts, runs: int, rng: np.random.Generator
         for K in sample_counts:
             X = ebf.vacuous_samples(K, n)
             path = []
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             for lik in liks:
                 X = ebf.epf_update(X, tr, lik, rng)
                 path.append(X)
+            cpu[K].append(time.thread_time() - c0)
             times[K].append(time.perf_counter() - t0)
             per_K[K] = path
         paths.append(per_K)
@@ -137,7 +141,8 @@ def timed_filter_runs(n: int, sample_counts, runs: int, rng: np.random.Generator
                 # the root-mean-square error of K i.i.d. draws from the exact m: sqrt((1 − Σ m²)/K)
                 iid[K].append(np.mean([np.sqrt((1 - float(np.sum(m.masses.astype(float) ** 2))) / K) for m in exact_path]))
     out = {"n": n, "time": {k: float(np.mean(v)) for k, v in times.items() if v},
-           "time_min": {k: float(np.min(v)) for k, v in times.items() if v}}
+           "time_min": {k: float(np.min(v)) for k, v in times.items() if v},
+           "cpu_min": {k: float(np.min(v)) for k, v in cpu.items()}}
     if exact:
         out["error"] = {K: float(np.mean(v)) for K, v in errors.items()}
         out["error_se"] = {K: float(np.std(v, ddof=1) / np.sqrt(len(v))) if len(v) > 1 else float("nan")

@@ -44,7 +44,8 @@ def test_artificial_simulation_follows_pignistic_transformation():
 
 def test_timed_filter_runs_reports_errors_near_iid():
     res = artificial.timed_filter_runs(4, [200], 2, np.random.default_rng(1), steps=5)
-    assert set(res["time"]) == {"exact", 200}
+    assert set(res["time"]) == {"exact", 200} and set(res["cpu_min"]) == {200}
+    assert 0 < res["cpu_min"][200] <= res["time_min"][200] * 1.05 + 1e-3  # one thread computes no faster than the clock
     # the sequential estimate is within a few times the i.i.d. RMS error sqrt((1 − Σm²)/K)
     assert 0 < res["error"][200] < 3 * res["iid_rms"][200]
 
