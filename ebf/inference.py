@@ -150,9 +150,11 @@ def importance_sampling_posteriors(samples: np.ndarray, likelihoods, rng: np.ran
     sample X^{[k]}: the log importance weight log pl[z_f](X^{[k]}) = log(1 − Π_{x∈X}(1 − l_f(x)))
     (line 4, Eq. 3.21–3.22) and, for the pairs of positive weight, a compatible sample X̃ ~ m[z_f, X^{[k]}]
     (lines 5–15), drawn as :func:`ebf.particles.compatible_sample` draws them with likelihood row f
-    for the samples of observation f (``which=``), on the distinct prior samples only. Observation f alone gives the same distribution as
+    for the samples of observation f (``which=``); the cumulative sums are computed once per
+    (observation, distinct prior sample). Observation f alone gives the same distribution as
     :func:`importance_sampling_combination` (``samples``, l_f). This is the inner loop of Fig. 5.4
-    (lines 12–17) over every feature of an action. Memory and time O(F·K·|Θ|).
+    (lines 12–17) over every feature of an action. Time O(F·Σ_k |X^{[k]}|) for the draws, memory
+    O(F·K·|Θ|) for the dense result (O(F·Σ_k |X^{[k]}|) with ``dense=False``).
 
     Parameters
     ----------

@@ -113,9 +113,11 @@ def sample_paths(start, controls, dt: float, model: MotionModel, n_paths: int, r
     if int(n_paths) < 1:
         raise EBFError(f"n_paths must be at least 1, got {n_paths!r}")
     start = np.asarray(start, dtype=float)
-    u = np.asarray(controls, dtype=float).reshape(-1, 2)
+    u = np.asarray(controls, dtype=float)
     if start.shape != (3,):
         raise EBFError(f"start must be one pose (x, y, φ), got shape {start.shape}")
+    if u.ndim != 2 or u.shape[1] != 2:
+        raise EBFError(f"controls must have shape (T, 2), one (v, ω) per time step; got shape {u.shape}")
     scale = np.sqrt(np.diag(model.covariance(dt)))
     eps = rng.standard_normal((u.shape[0], int(n_paths), 3)) * scale
     turn = np.cumsum(u[:, 1] * dt)[:, None]                       # Σ_{i≤t} ω_i Δt

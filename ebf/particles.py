@@ -373,9 +373,9 @@ def _unique_rows(flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _compatible(table: _Members, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator, *,
                 dense: bool = True) -> np.ndarray:
     """One compatible sample for every row of ``table``: X̃ ~ m[z_k, X̂] with X̂ = unique[rows[k]] and
-    l = lik[which[k]] (``lik`` is (F, |Θ|)). A (K, |Θ|) boolean array, or with ``dense=False`` the flat
-    (row, element) index pairs (k, x) of its true entries (in no particular order), for callers that only
-    sum over them.
+    l = lik[which[k]] (``lik`` is (F, |Θ|)). A (K, |Θ|) boolean array, or with ``dense=False`` the
+    (row, element) index pairs (k, x) of its true entries (in no particular order), for callers that
+    only sum over them.
 
     Random numbers: one uniform per row for the first included element c, then, for sparse samples,
     one per member after c in row-major order, or, for dense ones, one per (row, element). They do not

@@ -99,3 +99,5 @@ def test_sample_paths_spread_grows_with_time():
         ebf.sample_paths(np.zeros(3), np.zeros((3, 2)), dt, model, 0, np.random.default_rng(0))
     with pytest.raises(ebf.EBFError, match="start"):
         ebf.sample_paths(np.zeros(2), np.zeros((3, 2)), dt, model, 2, np.random.default_rng(0))
+    with pytest.raises(ebf.EBFError, match=r"shape \(T, 2\)"):
+        ebf.sample_paths(np.zeros(3), np.zeros((2, 3)), dt, model, 2, np.random.default_rng(0))  # 3 columns, not (v, ω)
