@@ -44,12 +44,12 @@ def transition_models(n: int, p_min=P_MIN) -> list[ebf.MassFunction]:
     return [ebf.MassFunction(F, {1 << i: p_min, F.full: 1 - p_min}) for i in range(n)]
 
 
-def focal_set_transition(n: int, p_min: float = P_MIN) -> ebf.FocalSetTransition:
+def focal_set_transition(n: int, p_min: float = P_MIN) -> ebf.filtering.FocalSetTransition:
     """The same model for the particle filter: focal sets {x} (pool rows 0..n−1) and Θ (row n)."""
     pool = np.vstack([np.eye(n, dtype=bool), np.ones((1, n), dtype=bool)])
     index = np.stack([np.arange(n), np.full(n, n)], axis=1)
     masses = np.tile([p_min, 1 - p_min], (n, 1))
-    return ebf.FocalSetTransition(pool, index, masses)
+    return ebf.filtering.FocalSetTransition(pool, index, masses)
 
 
 def likelihood(z: int, n: int, p_min: float = P_MIN) -> np.ndarray:
@@ -82,8 +82,7 @@ def simulate(n: int, steps: int, rng: np.random.Generator, p_min: float = P_MIN)
 
     The initial state is uniform; the filters start from the vacuous belief.
     """
-    if not isinstance(rng, np.random.Generator):
-        raise ebf.EBFError("pass an explicit numpy.random.Generator, e.g. rng=np.random.default_rng(0)")
+    ebf.check_rng(rng)
     states = np.empty(steps + 1, dtype=np.int64)
     states[0] = rng.integers(n)
     obs = np.empty(steps, dtype=np.int64)
@@ -125,7 +124,7 @@ def timed_filter_runs(n: int, sample_counts, runs: int, rng: np.random.Generator
             path = []
             t0, c0 = time.perf_counter(), time.thread_time()
             for lik in liks:
-                X = ebf.epf_update(X, tr, lik, rng)
+                X = ebf.filtering.epf_update(X, tr, lik, rng)
                 path.append(X)
             cpu[K].append(time.thread_time() - c0)
             times[K].append(time.perf_counter() - t0)
@@ -134,7 +133,7 @@ def timed_filter_runs(n: int, sample_counts, runs: int, rng: np.random.Generator
     if exact:
         for liks, per_K in zip(runs_liks, paths):
             t0 = time.perf_counter()
-            exact_path = ebf.exact_evidential_filter(ebf.MassFunction.vacuous(F, exact=False), models, liks)
+            exact_path = ebf.filtering.exact_filter(ebf.MassFunction.vacuous(F, exact=False), models, liks)
             times["exact"].append(time.perf_counter() - t0)
             for K, path in per_K.items():
                 errors[K].append(np.mean([ebf.sample_error(Xs, m) for Xs, m in zip(path, exact_path)]))

@@ -21,12 +21,9 @@ import argparse
 
 import numpy as np
 
+from ebf.validation import check_rng
+
 __all__ = ["random_models", "sample_counts", "sample_items", "accuracy_curves"]
-
-
-def _check_rng(rng) -> None:
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError("pass an explicit numpy.random.Generator, e.g. rng=np.random.default_rng(0)")
 
 
 def _accepted_distributions(count: int, values: int, max_entropy_ratio: float, rng: np.random.Generator) -> np.ndarray:
@@ -53,7 +50,7 @@ def random_models(repetitions: int, rng: np.random.Generator, *, n_classes: int 
     The prior is a normalized uniform vector; each P(z_i | x) a normalized uniform vector accepted
     only if its entropy is < ``max_entropy_ratio`` · log V (Sect. 5.4.6).
     """
-    _check_rng(rng)
+    check_rng(rng)
     if not 0 < max_entropy_ratio <= 1:
         raise ValueError(f"max_entropy_ratio must lie in (0, 1], got {max_entropy_ratio}")
     prior = rng.random((repetitions, n_classes))
@@ -76,7 +73,7 @@ def sample_counts(likelihoods: np.ndarray, sample_counts, rng: np.random.Generat
     ``sample_counts`` is the increasing sequence s_0 < s_1 < …; one sequence of max(s) draws is made
     per distribution and counted at every s_j. Returns shape (..., len(sample_counts), V).
     """
-    _check_rng(rng)
+    check_rng(rng)
     shown = np.asarray(sample_counts, dtype=int)
     if shown.ndim != 1 or (np.diff(shown) <= 0).any() or shown[0] < 0:
         raise ValueError("sample_counts must be a strictly increasing sequence of non-negative integers")
@@ -95,7 +92,7 @@ def sample_counts(likelihoods: np.ndarray, sample_counts, rng: np.random.Generat
 
 def sample_items(prior: np.ndarray, likelihoods: np.ndarray, size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """``size`` labelled items per model from the joint (Eq. 5.43): classes (R, size), features (R, size, F)."""
-    _check_rng(rng)
+    check_rng(rng)
     R, F, C, V = likelihoods.shape
     x = _categorical(prior, size, rng)  # (R, size)
     # P(z_i | x) for the drawn classes: (R, size, F, V)
@@ -110,7 +107,7 @@ def accuracy_curves(methods, sample_counts_to_show, repetitions: int, rng: np.ra
 
     For every repetition a random model (:func:`random_models`); from each P(z_i | x), s samples
     (nested over s); each feature distribution becomes singleton plausibilities with a method of
-    Sect. 5.4 (:func:`ebf.learning.singleton_plausibilities`); test items from the joint are
+    Sect. 5.4 (:func:`ebf.recognition.singleton_plausibilities`); test items from the joint are
     classified as in Sect. 5.3.1 — vacuous prior for the evidential methods (decision argmax of the
     GBT's BetP = argmax Π_i pl[x](z_i)), uniform prior for ML and Laplace (argmax Π_i P(z_i | x));
     both are argmax_x Σ_i log pl[x](z_i), ties broken at random. ML rows without samples are uniform.
@@ -129,10 +126,10 @@ def accuracy_curves(methods, sample_counts_to_show, repetitions: int, rng: np.ra
     -------
     dict label -> (mean accuracy array over the sample counts, standard error array).
     """
-    from ebf.learning import singleton_plausibilities
-    from ebf.inference import gbt_decision
+    from ebf.recognition.learning import singleton_plausibilities
+    from ebf.recognition.inference import gbt_decision
 
-    _check_rng(rng)
+    check_rng(rng)
     counts_shown = np.asarray(sample_counts_to_show, dtype=int)
     hits = {label: [] for label, _, _ in methods}
     chunks = range(0, repetitions, chunk)

@@ -34,9 +34,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ebf.errors import EBFError
-from ebf.gridmap import GridSpec
-from ebf.motion import MotionModel, motion_g, wrap_angle
-from ebf.sonar import eight_sonar_mounts
+from ebf.slam.gridmap import GridSpec
+from ebf.slam.motion import MotionModel, motion_g, wrap_angle
+from ebf.slam.cones import eight_sonar_mounts
 
 __all__ = ["World", "SonarRun", "world1", "world2", "make_world", "rasterize", "follow_waypoints",
            "simulate_scans", "simulate", "load_run", "main"]

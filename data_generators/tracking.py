@@ -10,7 +10,7 @@ sample set of K sets a (K, 4, H, W) array.
   A(x) drawn uniformly. A move that would leave the grid leaves the state unchanged.
 * Evidential transition (Eq. 3.50–3.51): vacuous on R, so m[x](·) is categorical on
   (A(x) × {d}) ∪ {x} — the sample's dilation by A on each destination layer
-  (:func:`evidential_transition`, the set-valued fast path of :func:`ebf.predict_samples`).
+  (:func:`evidential_transition`, the set-valued fast path of :func:`ebf.filtering.epf_predict`).
 * Probabilistic transition (Eq. 3.48–3.49): uniform on R and on A: stay with 1/2, each cell of A with
   1/6 (:func:`bayes_transition` for the exact grid filter, :func:`bayes_sampler` for particles).
 * Bearing sensor at a fixed position (the grid centre, between cells), z = atan2(y − s_y, x − s_x)
@@ -91,12 +91,12 @@ def evidential_transition(samples: np.ndarray) -> np.ndarray:
     return out
 
 
-def evidential_focal_set_transition(H: int, W: int) -> ebf.FocalSetTransition:
+def evidential_focal_set_transition(H: int, W: int) -> ebf.filtering.FocalSetTransition:
     """The same model through the general interface: one categorical focal set per state (small grids; tests)."""
     N = 4 * H * W
     eye = np.eye(N, dtype=bool).reshape(N, 4, H, W)
     pool = evidential_transition(eye).reshape(N, N)
-    return ebf.FocalSetTransition(pool, np.arange(N)[:, None], np.ones((N, 1)))
+    return ebf.filtering.FocalSetTransition(pool, np.arange(N)[:, None], np.ones((N, 1)))
 
 
 def bayes_transition(p: np.ndarray) -> np.ndarray:
@@ -129,7 +129,7 @@ def _move(d, y, x, pause_prob: float, H: int, W: int, rng: np.random.Generator):
 
 
 def bayes_sampler(H: int = GRID, W: int = GRID, pause_prob: float = 0.5):
-    """Particle sampler for Eq. (3.48)–(3.49) on flat state indices (for :func:`ebf.bpf_predict`)."""
+    """Particle sampler for Eq. (3.48)–(3.49) on flat state indices (for :func:`ebf.filtering.bpf_predict`)."""
     def sample(particles: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         d, y, x = np.unravel_index(particles, (4, H, W))
         ny, nx = _move(d, y, x, pause_prob, H, W, rng)
@@ -205,8 +205,7 @@ def simulate(rng: np.random.Generator, steps: int = 100, pi_r: float = 0.1, star
     ``start`` is the (y, x) cell of x_0; observations z_1..z_T are taken after each transition,
     z_t ~ N(μ(x_t), σ²) (the pignistic transformation of Eq. 3.52).
     """
-    if not isinstance(rng, np.random.Generator):
-        raise ebf.EBFError("pass an explicit numpy.random.Generator, e.g. rng=np.random.default_rng(0)")
+    ebf.check_rng(rng)
     if not 0 <= pi_r <= 1:
         raise ebf.EBFError(f"pi_r is a probability, got {pi_r}")
     d = DESTINATIONS.index(destination) if destination in DESTINATIONS else motion_offsets(destination)
@@ -253,16 +252,16 @@ def track_epf(run: TrackingRun, K: int, rng: np.random.Generator, *, snapshots=(
               on_total_conflict: str = "vacuous", callback=None) -> dict:
     """Evidential particle filter from the vacuous prior (K copies of Θ) on a run.
 
-    Per step: :func:`ebf.predict_samples` with :func:`evidential_transition`, then
-    :func:`ebf.correct_samples`. Returns the tracking error (pignistic transformation of the marginal
+    Per step: :func:`ebf.filtering.epf_predict` with :func:`evidential_transition`, then
+    :func:`ebf.filtering.epf_correct`. Returns the tracking error (pignistic transformation of the marginal
     position belief, Sect. 3.6), the marginal destination plausibility (Fig. 3.10) per step, and the
     marginal position plausibility (Fig. 3.9) at the requested ``snapshots`` (step numbers 1..T).
     """
     X = ebf.vacuous_samples(K, run.shape)
     errors, dest_pl, maps = [], [], {}
     for t in range(run.steps):
-        X = ebf.predict_samples(X, evidential_transition)
-        X = ebf.correct_samples(X, run.likelihood(t), rng, method=method, on_total_conflict=on_total_conflict)
+        X = ebf.filtering.epf_predict(X, evidential_transition)
+        X = ebf.filtering.epf_correct(X, run.likelihood(t), rng, method=method, on_total_conflict=on_total_conflict)
         pos = ebf.project_samples(X, (1, 2))
         errors.append(expected_distance(ebf.sample_pignistic(pos), run.positions[t + 1]))
         dest_pl.append(ebf.marginal_plausibility(ebf.project_samples(X, 0)))
@@ -278,7 +277,7 @@ def track_bayes_grid(run: TrackingRun) -> dict:
     p = np.full(run.shape, 1.0 / np.prod(run.shape))
     errors, dest = [], []
     for t in range(run.steps):
-        p = ebf.bayes_correct(ebf.bayes_predict(p, bayes_transition), run.likelihood(t))
+        p = ebf.filtering.bayes_correct(ebf.filtering.bayes_predict(p, bayes_transition), run.likelihood(t))
         errors.append(expected_distance(p.sum(axis=0), run.positions[t + 1]))
         dest.append(p.sum(axis=(1, 2)))
     return {"error": np.array(errors), "destination_p": np.array(dest)}
@@ -296,12 +295,12 @@ def track_bpf(run: TrackingRun, K: int, rng: np.random.Generator, *, method: str
     sampler = bayes_sampler(H, W)
     errors, lost = [], 0
     for t in range(run.steps):
-        x = ebf.bpf_predict(x, sampler, rng)
+        x = ebf.filtering.bpf_predict(x, sampler, rng)
         try:
-            x = ebf.bpf_correct(x, run.likelihood(t), rng, method=method)
+            x = ebf.filtering.bpf_correct(x, run.likelihood(t), rng, method=method)
         except ebf.TotalConflictError:
             lost += 1
-        p = ebf.particle_distribution(x, N).reshape(run.shape).sum(axis=0)
+        p = ebf.filtering.particle_distribution(x, N).reshape(run.shape).sum(axis=0)
         errors.append(expected_distance(p, run.positions[t + 1]))
     return {"error": np.array(errors), "lost": lost}
 

@@ -19,5 +19,5 @@ def euclidean_distance(m1: MassFunction, m2: MassFunction) -> float:
     """
     same_frame(m1, m2)
     masks = np.union1d(m1.masks, m2.masks)
-    d = m1._lookup(masks).astype(float) - m2._lookup(masks).astype(float)
+    d = m1.masses_at(masks).astype(float) - m2.masses_at(masks).astype(float)
     return math.sqrt(float(d @ d))

@@ -1,7 +1,25 @@
 """Exceptions raised by ebf.
 
 Every error a user can cause is a subclass of :class:`EBFError`, itself a
-``ValueError``, and its message says what was wrong and what to do about it.
+``ValueError``, and its message says what was wrong and what to do about it. Each kind of
+failure has one subclass, used the same way everywhere (the checks themselves live in
+:mod:`ebf.validation`):
+
+==========================  ===============================================================
+:class:`FrameError`         a malformed frame (empty, duplicate or unhashable labels)
+:class:`SubsetError`        a subset or element index that does not exist on the frame
+:class:`MassError`          masses or weights that are negative, NaN/inf or do not sum to 1
+:class:`FrameMismatchError` belief functions on different frames combined or compared
+:class:`TotalConflictError` flatly contradictory evidence: a normalized result is undefined
+:class:`DogmaticError`      an operation needing m(Θ) > 0 got a dogmatic mass function
+:class:`LikelihoodError`    likelihoods outside [0, 1], NaN, or of the wrong shape
+:class:`FrameTooLargeError` a dense 2^n representation would not fit in memory
+:class:`AccuracyError`      floating point cannot give a trustworthy answer (underflow, overflow,
+                            near-total conflict); the message names the exact alternative
+:class:`OptionError`        an unknown ``method=``/``strategy=``/``rule=`` ... string
+:class:`ShapeError`         an array argument of the wrong shape, dtype, or with NaN/inf entries
+:class:`RandomStateError`   a missing or wrong random generator (pass ``np.random.default_rng(seed)``)
+==========================  ===============================================================
 """
 
 from __future__ import annotations
@@ -17,6 +35,9 @@ __all__ = [
     "LikelihoodError",
     "FrameTooLargeError",
     "AccuracyError",
+    "OptionError",
+    "ShapeError",
+    "RandomStateError",
 ]
 
 
@@ -59,3 +80,15 @@ class FrameTooLargeError(EBFError):
 class AccuracyError(EBFError):
     """Floating-point arithmetic cannot give a trustworthy answer here (e.g. near-total conflict in a
     dense transform); the message names the exact or pairwise alternative."""
+
+
+class OptionError(EBFError):
+    """An option string (``method=``, ``strategy=``, ``rule=``, ...) is not one of the accepted values."""
+
+
+class ShapeError(EBFError):
+    """An array argument has the wrong shape or dtype, or holds NaN/inf where finite numbers are needed."""
+
+
+class RandomStateError(EBFError):
+    """No explicit ``numpy.random.Generator`` was passed where randomness is needed."""

@@ -13,7 +13,7 @@ from itertools import product as _iproduct
 from .errors import EBFError
 from .conditioning import condition
 from .mass import MassFunction
-from .product import ProductFrame, cylinder, marginalize, rectangle, vacuous_extension, _as_product
+from .product import ProductFrame, cylinder, marginalize, rectangle, vacuous_extension, as_product_frame
 from .rules import dempster
 
 __all__ = [
@@ -36,7 +36,7 @@ def is_irrelevant(m: MassFunction, x: int = 0, y: int = 1, atol: float = 1e-12) 
 
     m_X[Y] is the joint conditioned (Dempster) on the cylinder of Y and marginalized to X.
     """
-    P = _as_product(m.frame)
+    P = as_product_frame(m.frame)
     _factor_pair(P, x, y)
     base = marginalize(m, x)
     fy = P.factors[y]
@@ -50,19 +50,19 @@ def is_irrelevant(m: MassFunction, x: int = 0, y: int = 1, atol: float = 1e-12) 
 
 
 def _joint_of_marginals(m: MassFunction, axes: tuple[int, ...]) -> MassFunction:
-    P = _as_product(m.frame)
+    P = as_product_frame(m.frame)
     parts = [vacuous_extension(marginalize(m, a), P, a) for a in axes]
     return dempster(*parts)
 
 
 def is_non_interactive(m: MassFunction, atol: float = 1e-12) -> bool:
     """Are the variables non-interactive, m = m^{↓X} ⊕ m^{↓Y} (vacuously extended) (Eq. 2.66)?"""
-    P = _as_product(m.frame)
+    P = as_product_frame(m.frame)
     return _close(_joint_of_marginals(m, tuple(range(len(P.factors)))), m, atol)
 
 
 def _given(m: MassFunction, given: int):
-    P = _as_product(m.frame)
+    P = as_product_frame(m.frame)
     if len(P.factors) != 3:
         raise EBFError("conditional independence checks need a product of three frames (X, Y, Z)")
     rest = tuple(i for i in range(3) if i != given)
@@ -81,7 +81,7 @@ def is_conditionally_non_interactive(m: MassFunction, given: int = 2, atol: floa
 
 def is_cognitively_independent(m: MassFunction, atol: float = 1e-12) -> bool:
     """pl(X × Y) = pl_X(X) pl_Y(Y) for all X ⊆ Θ_X, Y ⊆ Θ_Y (Eq. 2.68), two factors."""
-    P = _as_product(m.frame)
+    P = as_product_frame(m.frame)
     if len(P.factors) != 2:
         raise EBFError("cognitive independence is checked on a product of two frames")
     fx, fy = P.factors

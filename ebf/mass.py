@@ -471,10 +471,21 @@ class MassFunction(Mapping):
         """True if both are on the same frame and every mass differs by at most ``atol``."""
         same_frame(self, other)
         masks = np.union1d(self._masks, other._masks)
-        return bool(np.all(np.abs(self._lookup(masks).astype(float) - other._lookup(masks).astype(float)) <= atol))
+        return bool(np.all(np.abs(self.masses_at(masks).astype(float) - other.masses_at(masks).astype(float)) <= atol))
 
-    def _lookup(self, masks: np.ndarray) -> np.ndarray:
-        """Masses of an array of masks (0 where not focal), vectorised."""
+    def masses_at(self, masks: np.ndarray) -> np.ndarray:
+        """m(A) for an array of subsets given as masks, vectorised (0 where A is not focal).
+
+        Parameters
+        ----------
+        masks : numpy.ndarray
+            Integer bitmasks of subsets (any shape).
+
+        Returns
+        -------
+        numpy.ndarray
+            The masses, of the same shape (object dtype of Fractions for exact mass functions).
+        """
         masks = np.asarray(masks)
         out = np.full(masks.shape, self._zero(), dtype=self._values.dtype)
         if self._masks.size and masks.size:
@@ -688,10 +699,10 @@ def _m_to_dense(m: np.ndarray, n: int, representation: str, exact: bool) -> np.n
     if representation == "m":
         return m
     if representation == "q":
-        return T._butterfly_inplace(m, superset=True, op="+")
+        return T.transform_inplace(m, superset=True, op="+")
     if representation == "w":
-        return dense_weights(T._butterfly_inplace(m, superset=True, op="+"))
-    b = T._butterfly_inplace(m, superset=False, op="+")
+        return dense_weights(T.transform_inplace(m, superset=True, op="+"))
+    b = T.transform_inplace(m, superset=False, op="+")
     if representation == "b":
         return b
     if representation == "bel":
@@ -729,13 +740,13 @@ def _dense_to_m(v: np.ndarray, n: int, representation: str, exact: bool) -> np.n
     if representation == "m":
         return v
     if representation == "q":
-        return T._butterfly_inplace(v, superset=True, op="-")
+        return T.transform_inplace(v, superset=True, op="-")
     if representation == "w":
-        return T._butterfly_inplace(weights_to_commonalities(v), superset=True, op="-")
+        return T.transform_inplace(weights_to_commonalities(v), superset=True, op="-")
     if representation == "b":
-        return T._butterfly_inplace(v, superset=False, op="-")
+        return T.transform_inplace(v, superset=False, op="-")
     if representation == "bel":
-        return T._butterfly_inplace(v + (one - v[-1]), superset=False, op="-")  # b = bel + m(∅), m(∅) = 1 − bel(Θ)
+        return T.transform_inplace(v + (one - v[-1]), superset=False, op="-")  # b = bel + m(∅), m(∅) = 1 − bel(Θ)
     # pl: b(Ā) = b(Θ) − pl(A) with b(Θ) = 1
     b = one - v[T.complement_index(n)]
-    return T._butterfly_inplace(b, superset=False, op="-")
+    return T.transform_inplace(b, superset=False, op="-")

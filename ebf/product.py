@@ -19,7 +19,7 @@ from .errors import FrameError, FrameMismatchError, SubsetError
 from .frame import Frame, SubsetLike, bool_to_masks, masks_to_bool
 from .mass import MassFunction, as_frame
 
-__all__ = ["ProductFrame", "product_frame", "vacuous_extension", "marginalize", "cylinder", "rectangle"]
+__all__ = ["ProductFrame", "product_frame", "as_product_frame", "vacuous_extension", "marginalize", "cylinder", "rectangle"]
 
 
 class ProductFrame(Frame):
@@ -61,7 +61,23 @@ def product_frame(*factors: Frame | str | Iterable) -> ProductFrame:
     return ProductFrame(*factors)
 
 
-def _as_product(frame: Frame) -> ProductFrame:
+def as_product_frame(frame: Frame) -> ProductFrame:
+    """Return ``frame`` if it is a :class:`ProductFrame` (Sect. 2.3), else raise.
+
+    Parameters
+    ----------
+    frame : Frame
+        The frame of a mass function that should be a product of factors.
+
+    Returns
+    -------
+    ProductFrame
+
+    Raises
+    ------
+    FrameMismatchError
+        If ``frame`` is not a product frame.
+    """
     if not isinstance(frame, ProductFrame):
         raise FrameMismatchError(f"{frame!r} is not a product frame; build one with ebf.product_frame(F1, F2)")
     return frame
@@ -73,7 +89,7 @@ def marginalize(m: MassFunction, axes: int | Sequence[int]) -> MassFunction:
     Each focal set of the joint mass function is projected onto the factors ``axes``
     (an element of the projection is kept if some joint element above it is in the set).
     """
-    P = _as_product(m.frame)
+    P = as_product_frame(m.frame)
     ax = P._axes(axes)
     target = P.sub_frame(ax)
     B = masks_to_bool(m.masks, P.n).reshape((len(m),) + P.shape)
@@ -90,7 +106,7 @@ def vacuous_extension(m: MassFunction, frame: ProductFrame, axes: int | Sequence
     that factor (or the product of those factors). Marginalizing back gives m, and the
     marginal on the added factors is vacuous (Eq. 2.52–2.53).
     """
-    P = _as_product(frame)
+    P = as_product_frame(frame)
     ax = P._axes(axes)
     sub = P.sub_frame(ax)
     if m.frame != sub:
@@ -107,7 +123,7 @@ def vacuous_extension(m: MassFunction, frame: ProductFrame, axes: int | Sequence
 
 def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
     """Mask of the cylinder {x : x_axis ∈ A}, A extended by all other factors (the focal sets of Eq. 2.48–2.49)."""
-    P = _as_product(frame)
+    P = as_product_frame(frame)
     (a,) = P._axes(axis)
     factor = P.factors[a]
     sel = masks_to_bool([factor.mask(subset)], factor.n)[0]
@@ -118,7 +134,7 @@ def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
 
 def rectangle(frame: ProductFrame, subsets: Sequence[SubsetLike]) -> int:
     """Mask of A₁ × A₂ × … (one subset per factor); "A, B" in the notation of Sect. 2.3 (Eq. 2.50–2.51, 2.68)."""
-    P = _as_product(frame)
+    P = as_product_frame(frame)
     if len(subsets) != len(P.factors):
         raise SubsetError(f"a rectangle needs one subset per factor ({len(P.factors)}), got {len(subsets)}")
     grid = np.ones(P.shape, dtype=bool)

@@ -123,7 +123,7 @@ def _from_dense(ms, vector, exact, normalize=False) -> MassFunction:
 
 def _superset_mobius(q: np.ndarray) -> np.ndarray:
     """q → m (Eq. 2.18) in place on a commonality vector built here (saves a 2^n copy)."""
-    return T._butterfly_inplace(q, superset=True, op="-")
+    return T.transform_inplace(q, superset=True, op="-")
 
 
 # -- conjunctive rule (2.39, 2.40) ---------------------------------------------------------
@@ -304,7 +304,7 @@ def disjunctive_by_implicabilities(m1: MassFunction, m2: MassFunction, *more: Ma
     """Disjunctive rule as a product of implicabilities, b(A) = b1(A) b2(A) (Eq. 2.42)."""
     ms, exact = _common((m1, m2) + more)
     b = _dense_product(ms, "b")
-    return _from_dense(ms, T._butterfly_inplace(b, superset=False, op="-"), exact)
+    return _from_dense(ms, T.transform_inplace(b, superset=False, op="-"), exact)
 
 
 def disjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:

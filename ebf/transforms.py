@@ -17,7 +17,7 @@ the conjunctive weights of Eq. (2.46) without logarithms, exactly for Fractions.
 
 Every transform works on float arrays and on object arrays of ``fractions.Fraction``
 (exact), and returns a new array. (Internally, :mod:`ebf.mass` and :mod:`ebf.rules` run
-the same passes in place on vectors they have just built, via ``_butterfly_inplace``.)
+the same passes in place on vectors they have just built, via ``transform_inplace``.)
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .errors import FrameTooLargeError
+from .errors import FrameTooLargeError, ShapeError
 
 __all__ = [
     "MAX_DENSE_BITS",
@@ -41,6 +41,7 @@ __all__ = [
     "subset_mobius_mul",
     "superset_zeta_mul",
     "superset_mobius_mul",
+    "transform_inplace",
     "complement_index",
 ]
 
@@ -74,7 +75,7 @@ def _bits(v: np.ndarray) -> int:
     size = v.shape[0]
     n = size.bit_length() - 1
     if size != 1 << n:
-        raise ValueError(f"a dense vector must have length 2^n, got {size}")
+        raise ShapeError(f"a dense vector must have length 2^n, got {size}")
     return n
 
 
@@ -82,7 +83,7 @@ def _prepare(v: np.ndarray) -> np.ndarray:
     """A private, contiguous float64 (or object) copy of ``v`` that the passes may overwrite."""
     arr = np.asarray(v)
     if arr.ndim != 1:
-        raise ValueError(f"a dense vector must be 1-d of length 2^n, got shape {arr.shape}")
+        raise ShapeError(f"a dense vector must be 1-d of length 2^n, got shape {arr.shape}")
     # one copy only: astype(copy=True) already yields a fresh C-contiguous array
     out = arr.copy() if arr.dtype == object else arr.astype(np.float64, copy=True)
     check_dense_size(_bits(out), exact=out.dtype == object)
@@ -91,7 +92,7 @@ def _prepare(v: np.ndarray) -> np.ndarray:
 
 _UFUNCS = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.true_divide}
 
-#: passes for bits below this run as 2^i one-dimensional strided operations (see _butterfly_inplace)
+#: passes for bits below this run as 2^i one-dimensional strided operations (see transform_inplace)
 _SMALL_BLOCK_BITS = 3
 #: from this bit on, blocks of 2^i elements are long enough to be worked on in place (see below)
 _DIRECT_BLOCK_BITS = 6
@@ -99,15 +100,36 @@ _DIRECT_BLOCK_BITS = 6
 _DIRECT_BUFSIZE = 16
 
 
-def _butterfly_inplace(out: np.ndarray, superset: bool, op: str) -> np.ndarray:
-    """Run the n passes of one transform on ``out`` itself and return it.
+def transform_inplace(out: np.ndarray, superset: bool, op: str) -> np.ndarray:
+    """The n butterfly passes of one zeta or Möbius transform, on ``out`` itself (Eq. 2.11, 2.18).
 
-    ``out`` must be a 1-d C-contiguous float64 or object array that the caller owns
-    (the public transforms pass a fresh copy; ebf's dense paths pass vectors they
-    have just built, which saves one 2^n copy per transform).
+    The fast form behind every dense transform: with ``op="+"`` the zeta transform
+    (subset: b(A) = Σ_{B⊆A} m(B), Eq. 2.11; superset: q(A) = Σ_{B⊇A} m(B), Eq. 2.18), with
+    ``op="-"`` its Möbius inverse, and ``"*"``/``"/"`` the multiplicative versions (Eq. 2.46).
+    O(n·2^n). The public transforms (:func:`subset_zeta`, ...) pass a fresh copy; ebf's dense
+    paths pass vectors they have just built, which saves one 2^n copy per transform.
+
+    Parameters
+    ----------
+    out : numpy.ndarray
+        A writeable, C-contiguous 1-d float64 or object array of length 2^n that the caller owns.
+    superset : bool
+        Sum over supersets (True) or subsets (False).
+    op : {"+", "-", "*", "/"}
+        The pass's operation.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``out``, transformed.
+
+    Raises
+    ------
+    ShapeError
+        If ``out`` is not a writeable contiguous 1-d array.
     """
     if out.ndim != 1 or not out.flags.c_contiguous or not out.flags.writeable:
-        raise ValueError("an in-place dense transform needs a writeable, contiguous 1-d array")
+        raise ShapeError("an in-place dense transform needs a writeable, contiguous 1-d array")
     n = _bits(out)
     ufunc = _UFUNCS[op]
     src, dst = (1, 0) if superset else (0, 1)
@@ -140,7 +162,7 @@ def _butterfly_inplace(out: np.ndarray, superset: bool, op: str) -> np.ndarray:
 
 
 def _butterfly(v: np.ndarray, superset: bool, op: str) -> np.ndarray:
-    return _butterfly_inplace(_prepare(v), superset, op)
+    return transform_inplace(_prepare(v), superset, op)
 
 
 def subset_zeta(v: np.ndarray) -> np.ndarray:

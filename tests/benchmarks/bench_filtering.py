@@ -67,7 +67,7 @@ def _artificial_epf_setup(n=100, K=1000, seed=0):
     liks = run.likelihoods()
     X = ebf.vacuous_samples(K, n)
     for lik in liks[:10]:  # reach the steady state (samples of ~40 elements)
-        X = ebf.epf_update(X, tr, lik, rng)
+        X = ebf.filtering.epf_update(X, tr, lik, rng)
     return rng, tr, liks, X
 
 
@@ -76,7 +76,7 @@ def bench_epf_update(quick: bool) -> dict:
     state = {"X": X, "t": 10}
 
     def step():
-        state["X"] = ebf.epf_update(state["X"], tr, liks[state["t"] % len(liks)], rng)
+        state["X"] = ebf.filtering.epf_update(state["X"], tr, liks[state["t"] % len(liks)], rng)
         state["t"] += 1
 
     ms, timing = _median_ms(step, 20 if quick else 50)
@@ -91,12 +91,12 @@ def bench_tracking(quick: bool) -> list[dict]:
         run.likelihood(t)  # the likelihood maps (Eq. 3.52) are data, computed before timing
     X = ebf.vacuous_samples(100, run.shape)
     t0 = time.perf_counter()
-    X = ebf.epf_update(X, tracking.evidential_transition, run.likelihood(0), rng)
+    X = ebf.filtering.epf_update(X, tracking.evidential_transition, run.likelihood(0), rng)
     first_ms = (time.perf_counter() - t0) * 1e3
     state = {"X": X, "t": 1}
 
     def step():
-        state["X"] = ebf.epf_update(state["X"], tracking.evidential_transition, run.likelihood(state["t"]), rng)
+        state["X"] = ebf.filtering.epf_update(state["X"], tracking.evidential_transition, run.likelihood(state["t"]), rng)
         state["t"] += 1
 
     for _ in range(4):
@@ -116,8 +116,8 @@ def bench_exact(quick: bool) -> list[dict]:
         models = artificial.transition_models(n)
         F = artificial.frame(n)
         lik = artificial.likelihood(0, n)
-        prior = ebf.correct_exact(ebf.MassFunction.vacuous(F, exact=False), lik)  # dense: 2^n − 1 focal sets
-        ms, timing = _median_ms(lambda: ebf.evidential_filter_update(prior, models, artificial.likelihood(1, n)),
+        prior = ebf.filtering.exact_correct(ebf.MassFunction.vacuous(F, exact=False), lik)  # dense: 2^n − 1 focal sets
+        ms, timing = _median_ms(lambda: ebf.filtering.exact_update(prior, models, artificial.likelihood(1, n)),
                                 1 if (quick and n == 16) else 3)
         rows.append(_row("Exact evidential update (b-product prediction + q-form correction)", f"|Θ| = {n}", ms, target,
                          note=f"prior with {len(prior)} focal sets; the thesis stopped exact filtering at |Θ| = 10; {timing}"))
@@ -171,13 +171,13 @@ def bench_pyds(quick: bool, ours_ms: float) -> list[dict]:
     # ebf's exact prediction of the same small case
     F = ebf.Frame("0123")
     models = [ebf.MassFunction(F, {1 << i: 0.6, F.full: 0.4}) for i in range(4)]
-    exact = ebf.predict_exact(ebf.MassFunction(F, {0b0011: 0.5, 0b0100: 0.25, F.full: 0.25}), models)
+    exact = ebf.filtering.exact_predict(ebf.MassFunction(F, {0b0011: 0.5, 0b0100: 0.25, F.full: 0.25}), models)
     det = res["deterministic"]
     total = sum(det.values())
     wrong = abs(total - 1) > 1e-9 or any(abs(det.get("".join(sorted(A)), 0.0) - float(v)) > 1e-9 for A, v in exact.items())
     det_note = (f"PyDS's deterministic markov is wrong here (Python {res['python']}): its masses sum to {total:.2f} "
                 "(the disjunctive `predicted |= ...` on a dict subclass runs dict's in-place union on Python >= 3.9)"
-                if wrong else f"PyDS's deterministic markov agrees with ebf.predict_exact (Python {res['python']})")
+                if wrong else f"PyDS's deterministic markov agrees with ebf.filtering.exact_predict (Python {res['python']})")
     return [_row("PyDS markov + combine_gbt (Monte-Carlo), same model as the EPF row", "|Θ| = 100, K = 1000",
                  res["median_ms"], baseline=f"py-dempster-shafer {res['version']}", ratio=res["median_ms"] / ours_ms,
                  note=f"median of {5 if quick else 20} updates after 10 warm-up updates; ratio = PyDS time / ebf EPF time; {det_note}")]

@@ -17,7 +17,7 @@ import time
 import numpy as np
 
 import ebf
-from ebf import inference as I, information_gain as G, learning as L
+
 
 GROUP = "Chapter 5: recognition"
 
@@ -45,7 +45,7 @@ def _belief(rng, C=10, steps=3):
     F = ebf.Frame(range(C))
     m = ebf.MassFunction.from_possibility(F, list(np.linspace(1, 0.2, C)))
     for _ in range(steps):
-        m = I.update_exact(m, rng.random(C))
+        m = ebf.recognition.update_exact(m, rng.random(C))
     return m
 
 
@@ -59,15 +59,15 @@ def run(quick: bool = False) -> list[dict]:
 
     # action choice, closed form (vacuous-prior beliefs): all 50 gains + argmax
     logl = np.log(rng.random(C))
-    closed = _best(lambda: G.choose_action(G.gbt_expected_gain(logl, pl)), 3 if quick else 5)
+    closed = _best(lambda: ebf.recognition.choose_action(ebf.recognition.gbt_expected_gain(logl, pl)), 3 if quick else 5)
     rows.append(_row("choose one action, exact closed form (GBT belief)", f"|Θ|=10, |Θu|=50, |Θz|=100", closed, 1000,
-                     note="ebf.gbt_expected_gain + choose_action; exact, no samples"))
+                     note="ebf.recognition.gbt_expected_gain + choose_action; exact, no samples"))
 
     # action choice, Monte Carlo (Fig. 5.4) for a general belief
     n_act = 5 if quick else A
 
     def choose_mc():
-        G.choose_action([G.expected_gain_sampled(belief, pl[:, u, :], K, np.random.default_rng(u)) for u in range(n_act)])
+        ebf.recognition.choose_action([ebf.recognition.expected_gain_sampled(belief, pl[:, u, :], K, np.random.default_rng(u)) for u in range(n_act)])
 
     if quick:
         t = time.perf_counter()
@@ -79,35 +79,35 @@ def run(quick: bool = False) -> list[dict]:
                      mc, 1000, "closed form (GBT belief)", closed,
                      note=("one run of 5 of the 50 actions, extrapolated to 50 (quick)" if quick else "all 50 actions") +
                           "; per action the 100 importance-sampling posteriors are one vectorised call "
-                          "(ebf.inference.importance_sampling_posteriors); cumulative sums once per (feature, distinct "
+                          "(ebf.recognition.importance_sampling_posteriors); cumulative sums once per (feature, distinct "
                           "sample) pair, per-row work proportional to the samples' sizes (not |Θ|), BetP summed over the "
                           "(row, element) pairs of the compatible samples without a dense array"))
 
     # one importance-sampling inference update, K = 10 000
     lik = rng.random(C)
-    is_ms = _best(lambda: I.update_sampled(belief, lik, 10_000, np.random.default_rng(1)), 3 if quick else 10)
-    ex_ms = _best(lambda: I.update_exact(belief, lik), 3 if quick else 10)
+    is_ms = _best(lambda: ebf.recognition.update_sampled(belief, lik, 10_000, np.random.default_rng(1)), 3 if quick else 10)
+    ex_ms = _best(lambda: ebf.recognition.update_exact(belief, lik), 3 if quick else 10)
     rows.append(_row("importance-sampling inference update (Fig. 5.3)", f"|Θ|=10, K=10000, prior {len(belief)} focal sets", is_ms, 50,
                      "exact update (ebf.gbt_posterior)", ex_ms, note="quantized prior samples, compatible_sample, MassFunction output"))
 
     # BelMax LP, d = 6
     counts6 = np.array([5, 3, 0, 2, 7, 1])
-    bm = _best(lambda: L.belmax(ebf.Frame("abcdef"), counts6, alpha=0.5), repeat + 1)
+    bm = _best(lambda: ebf.recognition.belmax(ebf.Frame("abcdef"), counts6, alpha=0.5), repeat + 1)
     rows.append(_row("BelMax exact LP (HiGHS)", "d=6 (63 variables, 62 constraints)", bm, note="Eq. 5.30-5.33"))
 
     # BelMax* and MCD*, d = 100
     counts100 = rng.integers(0, 20, 100)
     F100 = ebf.Frame(range(100))
     rows.append(_row("BelMax* mass function", "d=100 (5050 interval focal sets)",
-                     _best(lambda: L.belmax_ordered(F100, counts100, alpha=0.5), repeat + 1), note="Eq. 5.34-5.35"))
-    rows.append(_row("MCD* mass function", "d=100", _best(lambda: L.mcd_approx(F100, counts100, alpha=0.5), repeat + 1),
+                     _best(lambda: ebf.recognition.belmax_ordered(F100, counts100, alpha=0.5), repeat + 1), note="Eq. 5.34-5.35"))
+    rows.append(_row("MCD* mass function", "d=100", _best(lambda: ebf.recognition.mcd_approx(F100, counts100, alpha=0.5), repeat + 1),
                      note="Eq. 5.42, 5.39"))
     batch = rng.integers(0, 20, (10, 50, 100))
     rows.append(_row("BelMax* singleton plausibilities, batched", "10x50 rows of d=100 (a Sect. 5.5 model)",
-                     _best(lambda: L.singleton_plausibilities("belmax_ordered", batch, alpha=0.5), repeat + 1),
+                     _best(lambda: ebf.recognition.singleton_plausibilities("belmax_ordered", batch, alpha=0.5), repeat + 1),
                      note="O(d) per row via the telescoped sum"))
     rows.append(_row("MCD* singleton plausibilities, batched", "10x50 rows of d=100",
-                     _best(lambda: L.singleton_plausibilities("mcd_approx", batch, alpha=0.5), repeat + 1), note="O(d^2) per row"))
+                     _best(lambda: ebf.recognition.singleton_plausibilities("mcd_approx", batch, alpha=0.5), repeat + 1), note="O(d^2) per row"))
     return rows
 
 

@@ -33,12 +33,12 @@ _FULL_RUN = """
 import hashlib, json, resource, sys, time
 import numpy as np
 from data_generators import sonar_world as SW
-from ebf import slam as L
+
 rule = sys.argv[1]
 sim = SW.simulate(2, seed=0)
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 slam = {}
-res = L.run_slam(sim, 100, rule, np.random.default_rng(1), keep=slam)
+res = ebf.slam.run_slam(sim, 100, rule, np.random.default_rng(1), keep=slam)
 store = slam["filter"].store
 print(json.dumps({"pool_mib": store.pool.nbytes / 2**20, "in_use_mib": store.nbytes_in_use / 2**20,"seconds": res.seconds, "scans": len(sim.scans), "mean_error": float(res.errors.mean()),
                   "final_error": float(res.errors[-1]), "tiles_copied": int(res.copies),
@@ -70,7 +70,7 @@ def _full_run(rule: str) -> dict:
 
 def run(quick: bool = False) -> list[dict]:
     from data_generators import sonar_world as SW
-    from ebf import slam as L
+
 
     rows = []
     sim = SW.simulate(2, seed=0)                      # world 2 on the thesis' 267 x 200 grid of 15 cm
@@ -79,7 +79,7 @@ def run(quick: bool = False) -> list[dict]:
     n_warm, n_steps = 5, (30 if quick else 60)
     step_ms = {}
     for rule in rules:
-        s = L.EvidentialFastSLAM(sim.grid, K, rule, np.random.default_rng(0), start=sim.poses[0], mounts=sim.mounts)
+        s = ebf.slam.EvidentialFastSLAM(sim.grid, K, rule, np.random.default_rng(0), start=sim.poses[0], mounts=sim.mounts)
         for i in range(n_warm):
             s.step(sim.controls_before(i), sim.scans[i])
         load0 = _load()

@@ -1,0 +1,277 @@
+"""Expected information gain of an action and greedy action choice (thesis Sect. 5.3.2, Eq. 5.5–5.18, Fig. 5.4).
+
+The expected information gain of action u is the expected drop of the class uncertainty U after
+observing its feature z (Eq. 5.5),
+
+    I(u) = U(m_Θ[z_{1:t−1}, u_{1:t−1}]) − Σ_z U(m_Θ[z_{1:t−1}, z, u_{1:t−1}, u]) · P(z)      (5.5, 5.9)
+
+and the agent performs the not yet performed action of largest gain (Eq. 5.6–5.8). U is the
+pignistic entropy H_BetP (Eq. 2.89) by default; any function MassFunction → float can be passed.
+What P(z) is depends on how the feature is predicted:
+
+* **exact** (Eq. 5.10–5.13): P(z) is the pignistic probability of the predicted feature belief
+  m_{Θ_z}[z_{1:t−1}, u] = Σ_X m(X) m[X, u], with m[X, u] the disjunctive combination of the class
+  conditionals m[x, u] over Θ_z (Eq. 2.60, :func:`ebf.set_conditional`). It needs the whole mass
+  functions m[x, u] on 2^{Θ_z} and is only feasible for tiny frames: :func:`feature_distribution_exact`,
+  the oracle.
+* **uniform feature prior e_z** (Eq. 5.14–5.18), the thesis' approximation: combining with a uniform
+  Bayesian prior on z makes P(z) ∝ pl[z_{1:t−1}, u](z) = Σ_X m(X) (1 − Π_{x∈X}(1 − pl[x, u](z))),
+  which needs only the singleton plausibilities of the model: :func:`feature_distribution`.
+* **Monte Carlo** (Fig. 5.4): the sum over X by K samples of the belief (lines 2–11) and the
+  posteriors by the importance-sampling combination of Fig. 5.3 (lines 12–17):
+  :func:`expected_gain_sampled`, which converges to :func:`expected_gain` with the uniform prior.
+* **GBT closed form** (vacuous prior; every experiment of the thesis): the belief is GBT(L) and so is
+  every posterior, GBT(L·pl[·, u](z)); then P(z) ∝ η⁻¹(L·pl_z) and each U is a closed form
+  (:mod:`ebf.inference`), so the gains of all actions of many beliefs at once are one vectorised
+  expression: :func:`gbt_expected_gain`. Exact, O(|Θ_u| |Θ_z| |Θ|²) per belief.
+
+The model is an array ``pl`` with ``pl[x, u, z]`` = pl[x, u](z) of shape (|Θ|, |Θ_u|, |Θ_z|);
+functions for one action take ``pl_u = pl[:, u, :]`` of shape (|Θ|, |Θ_z|).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+from scipy.special import logsumexp
+
+from ..errors import EBFError, FrameMismatchError, LikelihoodError, TotalConflictError
+from ..frame import masks_to_bool
+from .inference import gbt_log_normalizer, gbt_pignistic_entropy, log_likelihoods, update_exact
+from ..samples import empirical_mass_function, quantized_focal_sets
+from ..mass import MassFunction
+from ..samples import unique_rows
+from ..uncertainty import pignistic_entropy
+
+__all__ = [
+    "feature_plausibility", "feature_distribution", "feature_distribution_exact", "feature_distribution_sampled",
+    "expected_gain", "expected_gain_sampled", "gbt_expected_gain", "choose_action", "ranking_agreement",
+]
+
+
+def _pl_u(belief: MassFunction, pl_u) -> np.ndarray:
+    P = np.asarray(pl_u, dtype=float)
+    if P.ndim != 2 or P.shape[0] != belief.frame.n:
+        raise LikelihoodError(f"pl_u must have shape (|Θ| = {belief.frame.n}, |Θ_z|), got {P.shape}")
+    if not np.all((P >= 0) & (P <= 1)):
+        raise LikelihoodError("pl_u holds singleton plausibilities pl[x, u](z) and must lie in [0, 1]")
+    return P
+
+
+def _set_plausibilities(X: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """pl[X, u](z) = 1 − Π_{x∈X}(1 − pl[x, u](z)) (Eq. 5.18) for boolean sets X (K, |Θ|) -> (K, |Θ_z|)."""
+    with np.errstate(divide="ignore"):
+        log1m = np.log1p(-P)
+    # −inf·0 must be 0 (x ∉ X); do the product as a masked sum
+    S = np.einsum("kx,xz->kz", X.astype(float), np.where(np.isneginf(log1m), 0.0, log1m))
+    certain = X.astype(float) @ np.isneginf(log1m).astype(float) > 0  # some x ∈ X with pl = 1
+    return np.where(certain, 1.0, -np.expm1(S))
+
+
+def feature_plausibility(belief: MassFunction, pl_u) -> np.ndarray:
+    """pl[z_{1:t−1}, u_t](z) = Σ_X pl[X, u_t](z) m(X) for every feature z, exactly (Eq. 5.16–5.18)."""
+    P = _pl_u(belief, pl_u)
+    X = masks_to_bool(belief.masks, belief.frame.n)
+    return belief.masses.astype(float) @ _set_plausibilities(X, P)
+
+
+def feature_distribution(belief: MassFunction, pl_u) -> np.ndarray:
+    """BetP[z_{1:t−1}, u_t, e_z](z) ∝ pl[z_{1:t−1}, u_t](z) with the uniform feature prior (Eq. 5.14–5.15)."""
+    p = feature_plausibility(belief, pl_u)
+    if p.sum() <= 0:
+        raise TotalConflictError("every feature is impossible under the belief for this action")
+    return p / p.sum()
+
+
+def feature_distribution_exact(belief: MassFunction, conditionals: Sequence[MassFunction]) -> np.ndarray:
+    """BetP[z_{1:t−1}, u_t](z) of m_{Θ_z}[z_{1:t−1}, u_t] = Σ_X m(X) m[X, u_t] exactly (Eq. 5.10–5.13).
+
+    Parameters
+    ----------
+    belief : MassFunction
+        The class belief at t − 1.
+    conditionals : sequence of MassFunction
+        m[x, u_t] over Θ_z for every class x in frame order (normalized). m[X, u_t] is their
+        disjunctive combination over x ∈ X (Eq. 5.13, 2.60). The cost is exponential in |Θ_z|.
+    """
+    from ..conditional_beliefs import set_conditional
+    from ..decision import pignistic_vector
+
+    if len(conditionals) != belief.frame.n:
+        raise EBFError(f"need one conditional m[x, u] per class ({belief.frame.n}), got {len(conditionals)}")
+    Fz = conditionals[0].frame
+    if any(c.frame != Fz for c in conditionals):
+        raise FrameMismatchError("all conditionals m[x, u] must be on the same feature frame Θ_z")
+    models = dict(zip(belief.frame, conditionals))
+    total = np.zeros(Fz.n)
+    for A, mass in belief.items():
+        total += float(mass) * pignistic_vector(set_conditional(models, A)).astype(float)  # BetP is linear in m
+    return total / total.sum()
+
+
+def _posterior_uncertainty(belief: MassFunction, lik: np.ndarray, uncertainty) -> float:
+    return float(uncertainty(update_exact(belief, lik)))
+
+
+def expected_gain(belief: MassFunction, pl_u, *, uncertainty: Callable[[MassFunction], float] = pignistic_entropy,
+                     conditionals: Sequence[MassFunction] | None = None) -> float:
+    """Expected information gain I(u_t) of one action, with exact inference (Eq. 5.5, 5.9).
+
+    P(z) is the uniform-feature-prior distribution (Eq. 5.14–5.18) unless ``conditionals`` (the
+    class-conditional mass functions m[x, u_t] over Θ_z) are given, then the exact one (Eq. 5.10–5.13).
+    Each posterior is :func:`ebf.inference.update_exact`, so the frame must be small. ``uncertainty``
+    is U (default H_BetP, Eq. 2.89; any measure works, footnote 3 of Sect. 5.3.2).
+    """
+    P = _pl_u(belief, pl_u)
+    pz = feature_distribution(belief, P) if conditionals is None else feature_distribution_exact(belief, conditionals)
+    if pz.shape != (P.shape[1],):
+        raise EBFError(f"the conditionals are over {pz.size} features, pl_u over {P.shape[1]}")
+    expected = sum(p * _posterior_uncertainty(belief, P[:, z], uncertainty) for z, p in enumerate(pz) if p > 0)
+    return float(uncertainty(belief)) - expected
+
+
+def feature_distribution_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.Generator,
+                                 *, quantize: bool = True, samples: np.ndarray | None = None) -> np.ndarray:
+    """Lines 2–11 of Fig. 5.4: P(z) ∝ (1/K) Σ_k pl[X^{[k]}, u_t](z) with X^{[k]} drawn from the belief.
+
+    The prior samples are quantized (:func:`ebf.quantized_focal_sets`) unless
+    ``quantize=False``; pass ``samples`` to reuse given ones. O(K |Θ| |Θ_z|).
+    """
+    P = _pl_u(belief, pl_u)
+    X = samples if samples is not None else _draw(belief, size, rng, quantize)
+    first, inverse = unique_rows(X)  # the samples repeat (quantized counts): evaluate each distinct set once
+    p = np.bincount(inverse, minlength=first.size) @ _set_plausibilities(X[first], P) / X.shape[0]
+    if p.sum() <= 0:
+        raise TotalConflictError("every feature is impossible under the sampled belief")
+    return p / p.sum()
+
+
+def _draw(belief, size, rng, quantize):
+    from ..samples import sample_focal_sets
+    return quantized_focal_sets(belief, size, rng) if quantize else sample_focal_sets(belief, size, rng)
+
+
+_CHUNK_ELEMENTS = 1 << 21  # features per vectorised batch: at most this many (feature, sample, class) triples
+
+
+def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.Generator, *,
+                             inference_size: int | None = None, uncertainty: Callable[[MassFunction], float] | None = None,
+                             quantize: bool = True) -> float:
+    """The Monte-Carlo expected information gain of Fig. 5.4.
+
+    Lines 2–11: P(z) from ``size`` samples of the belief (:func:`feature_distribution_sampled`).
+    Lines 12–17: for every feature with P(z) > 0, the posterior by the importance-sampling
+    combination of Fig. 5.3 with ``inference_size`` (default ``size``) samples and its uncertainty.
+    The prior samples of lines 12–17 are drawn once and shared by all features (common random
+    numbers: the features are compared on the same sample), and the posteriors of all features are
+    drawn together (:func:`ebf.inference.importance_sampling_posteriors`, one vectorised call per
+    batch of about 2·10⁶ feature·sample·class triples). With the default U = H_BetP the pignistic
+    probabilities of every posterior are read off the weighted samples at once, without building
+    mass functions. A feature possible under the belief but under none of the samples is skipped
+    (it adds nothing that can be estimated).
+
+    Converges to :func:`expected_gain` (uniform feature prior) as the sample sizes grow (tested).
+    """
+    from .inference import importance_sampling_posteriors
+
+    P = _pl_u(belief, pl_u)
+    pz = feature_distribution_sampled(belief, P, size, rng, quantize=quantize)
+    X = _draw(belief, inference_size or size, rng, quantize)
+    U_now = pignistic_entropy(belief) if uncertainty is None else float(uncertainty(belief))
+    feats = np.flatnonzero(pz > 0)
+    per_call = max(1, _CHUNK_ELEMENTS // max(1, X.shape[0] * X.shape[1]))
+    expected = 0.0
+    for lo in range(0, feats.size, per_call):
+        zs = feats[lo:lo + per_call]
+        comp, logw, obs = importance_sampling_posteriors(X, P[:, zs].T, rng, dense=uncertainty is not None)
+        if obs.size == 0:
+            continue
+        new_run = np.r_[True, obs[1:] != obs[:-1]]  # obs is non-decreasing: one run of rows per feature
+        starts, run = np.flatnonzero(new_run), np.cumsum(new_run) - 1
+        present = zs[obs[starts]]
+        w = np.exp(logw - np.maximum.reduceat(logw, starts)[run])  # per feature, the largest weight is 1
+        if uncertainty is None:
+            # BetP of each posterior (Eq. 2.83): Σ_k w_k X̃_k / |X̃_k| over the feature's rows, normalized,
+            # summed over the true entries k·|Θ| + x of the compatible samples
+            N = X.shape[1]
+            row, x = comp
+            share = (w / np.bincount(row, minlength=obs.size))[row]
+            betp = np.bincount(run[row] * N + x, weights=share, minlength=starts.size * N).reshape(starts.size, N)
+            betp /= betp.sum(axis=1, keepdims=True)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = -np.sum(np.where(betp > 0, betp * np.log2(betp), 0.0), axis=1)  # H_BetP in bits (Eq. 2.89)
+        else:
+            ends = np.r_[starts[1:], obs.size]
+            u = np.array([float(uncertainty(empirical_mass_function(comp[s:e], belief.frame, w[s:e])))
+                          for s, e in zip(starts, ends)])
+        expected += float(pz[present] @ u)
+    return U_now - expected
+
+
+def gbt_expected_gain(log_l, pl=None, *, log_pl=None, base: float | None = 2) -> np.ndarray:
+    """Exact expected information gain (uniform feature prior, U = H_BetP) of every action, for GBT beliefs.
+
+    For the belief GBT(L) (vacuous prior after features with product likelihood L, Eq. 2.77) and
+    the model ``pl[x, u, z]``: the posterior after (z, u) is GBT(L·pl[·, u, z]) (Eq. 5.2–5.3),
+    P(z | u) ∝ pl[z_{1:t−1}, u](z) = η⁻¹(L·pl_{u,z}) / η⁻¹(L) (Eq. 5.15–5.18), and
+
+        I(u) = H_BetP(L) − Σ_z P(z | u) H_BetP(L·pl_{u,z})                          (5.5, 5.9)
+
+    Parameters
+    ----------
+    log_l : array (..., |Θ|)
+        log L of one or many beliefs (0 for the vacuous belief).
+    pl, log_pl : array (|Θ|, |Θ_u|, |Θ_z|)
+        The model, or its logarithm.
+
+    Returns
+    -------
+    array (..., |Θ_u|) of gains (in bits for ``base=2``).
+    """
+    a = np.asarray(log_l, dtype=float)
+    lp = log_likelihoods(pl) if log_pl is None else np.asarray(log_pl, dtype=float)
+    if lp.ndim != 3 or lp.shape[0] != a.shape[-1]:
+        raise LikelihoodError(f"the model must have shape (|Θ| = {a.shape[-1]}, |Θ_u|, |Θ_z|), got {lp.shape}")
+    post = a[..., None, None, :] + np.moveaxis(lp, 0, -1)  # (..., A, Z, C)
+    logN = gbt_log_normalizer(post)  # (..., A, Z)
+    possible = np.isfinite(logN)
+    logp = logN - logsumexp(logN, axis=-1, keepdims=True)
+    safe = np.where(possible[..., None], post, 0.0)  # impossible features have P(z) = 0; any finite row will do
+    H = gbt_pignistic_entropy(safe, np.where(possible, logN, 0.0), base=base)  # a zero row: L = 1, log η⁻¹ = 0
+    expected = np.sum(np.where(possible, np.exp(logp) * H, 0.0), axis=-1)
+    return gbt_pignistic_entropy(a, base=base)[..., None] - expected
+
+
+def choose_action(gains, performed=()) -> int:
+    """u* = argmax over the actions not yet performed of I(u) (Eq. 5.6–5.8); ties -> the first.
+
+    Raises
+    ------
+    EBFError
+        If every action has been performed.
+    """
+    g = np.asarray(gains, dtype=float).copy()
+    done = np.zeros(g.size, dtype=bool)
+    done[np.asarray(list(performed), dtype=np.int64)] = True
+    if done.all():
+        raise EBFError("every action has been performed; nothing is left to choose (Θ_{u;t} is empty)")
+    g[done] = -np.inf
+    return int(np.argmax(g))
+
+
+def ranking_agreement(reference, other) -> dict:
+    """How well the gains ``other`` rank the actions like ``reference`` does (one problem).
+
+    Returns ``{"top1": bool, "spearman": float, "regret": float}``: whether both pick the same best
+    action, Spearman's rank correlation of the two gain vectors (ordinal ranks), and the reference
+    gain lost by following ``other`` (reference max − reference gain of other's choice).
+    """
+    a, b = np.asarray(reference, dtype=float), np.asarray(other, dtype=float)
+    if a.shape != b.shape or a.ndim != 1 or a.size < 2:
+        raise EBFError("need two gain vectors of the same length >= 2")
+    ra, rb = np.argsort(np.argsort(a)), np.argsort(np.argsort(b))
+    n = a.size
+    rho = 1 - 6 * float(((ra - rb) ** 2).sum()) / (n * (n * n - 1))
+    pick = int(np.argmax(b))
+    return {"top1": pick == int(np.argmax(a)), "spearman": rho, "regret": float(a.max() - a[pick])}

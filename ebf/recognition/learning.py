@@ -1,0 +1,347 @@
+"""Belief functions from data: counts -> mass functions (thesis Sect. 5.4, Eq. 5.19–5.42).
+
+From the count vector n = (n_1, …, n_d) of an i.i.d. sample over a frame of d elements:
+
+* :func:`ml_estimate` — relative frequencies (5.19);
+* :func:`laplace` — additive smoothing with parameter s (5.20);
+* :func:`idm` — Walley's Imprecise Dirichlet Model as a belief function (5.21–5.24);
+* :func:`goodman_intervals` — Goodman's simultaneous confidence intervals (5.27–5.29);
+* :func:`belmax` — Denœux's maximal-belief function under the lower probabilities, an exact
+  linear program solved with HiGHS (5.30–5.33); :func:`belmax_ordered` — the closed form for
+  ordered frames with interval focal sets (BelMax*, 5.34–5.35);
+* :func:`isopignistic_consonant` — the q-least committed isopignistic (consonant) function (5.38–5.39);
+* :func:`mcd` — Aregui and Denœux's most committed dominating consonant function, exact, one small LP
+  per element (5.40–5.41); :func:`mcd_approx` — its upper-bound approximation MCD* (5.42);
+* :func:`singleton_plausibilities` — pl({x_i}) of ML, Laplace, IDM, BelMax*, MCD* without a mass
+  function, for whole batches of count vectors (the class × action × feature histograms of
+  Sect. 5.5); BelMax*'s in O(d) per row, because the interval masses of (5.34) telescope to
+  pl(x_j) = 1 − P⁻(X_{1:j−1}) − P⁻(X_{j+1:d}).
+
+The χ² quantile of Goodman's intervals
+--------------------------------------
+The thesis (Sect. 5.4.4) takes ``a`` as the χ²₁ quantile of order 1 − α. Goodman (1965) and
+Denœux (2006) use order 1 − α/d (a Bonferroni correction, which makes the d intervals hold
+*simultaneously*). ``quantile="goodman"`` (the default) follows the primary sources;
+``quantile="thesis"`` is the other reading. Which of them reproduces the thesis' statements
+about Fig. 5.5 is checked in tests/test_learning.py and reported in Chapter 5.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from ..errors import EBFError, MassError
+from ..frame import Frame, popcount
+from ..mass import MassFunction, as_frame
+
+__all__ = [
+    "ml_estimate", "laplace", "idm", "goodman_intervals", "lower_probabilities",
+    "belmax", "belmax_ordered", "isopignistic_consonant", "possibility_of", "mcd", "mcd_approx",
+    "singleton_plausibilities",
+]
+
+#: the exact LPs enumerate all 2^d subsets; refuse beyond this
+MAX_LP_ELEMENTS = 14
+
+
+def _counts(frame: Frame, counts) -> np.ndarray:
+    n = np.asarray(counts)
+    if n.shape != (frame.n,):
+        raise EBFError(f"expected {frame.n} counts (one per element, frame order), got shape {n.shape}")
+    if not np.issubdtype(n.dtype, np.number) or np.any(n < 0) or not np.all(np.isfinite(n)):
+        raise EBFError("counts must be finite, non-negative numbers")
+    return n
+
+
+def _exact_counts(n: np.ndarray) -> bool:
+    return np.issubdtype(n.dtype, np.integer)
+
+
+def ml_estimate(frame: Frame | str, counts) -> MassFunction:
+    """Maximum likelihood: P(x_i | n) = n_i / n as a Bayesian mass function (Eq. 5.19).
+
+    Exact (Fractions) for integer counts. Raises if there are no observations at all.
+    """
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    if n.sum() == 0:
+        raise EBFError("maximum likelihood needs at least one observation; use laplace() or idm() for n = 0")
+    if _exact_counts(n):
+        return MassFunction.bayesian(frame, [Fraction(int(k), int(n.sum())) for k in n])
+    return MassFunction.bayesian(frame, n / n.sum())
+
+
+def laplace(frame: Frame | str, counts, s=1) -> MassFunction:
+    """Laplace (additive) smoothing: P(x_i | n) = (n_i + s) / (n + s·d) (Eq. 5.20), s > 0."""
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    if not s > 0:
+        raise EBFError(f"the smoothing parameter s must be > 0, got {s}")
+    d, total = frame.n, n.sum()
+    if _exact_counts(n) and isinstance(s, (int, Fraction)):
+        return MassFunction.bayesian(frame, [(int(k) + Fraction(s)) / (int(total) + Fraction(s) * d) for k in n])
+    return MassFunction.bayesian(frame, (n + s) / (total + s * d))
+
+
+def idm(frame: Frame | str, counts, s=1) -> MassFunction:
+    """Imprecise Dirichlet Model: m(x_i) = n_i / (n + s), m(Θ) = s / (n + s) (Eq. 5.21–5.24).
+
+    Its bel and pl of singletons are Walley's lower and upper probabilities (5.21–5.22).
+    """
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    if not s > 0:
+        raise EBFError(f"the IDM parameter s must be > 0, got {s}")
+    total = n.sum()
+    exact = _exact_counts(n) and isinstance(s, (int, Fraction))
+    denom = (int(total) + Fraction(s)) if exact else float(total + s)
+    masses = {1 << i: (int(k) / denom if exact else k / denom) for i, k in enumerate(n) if k}
+    masses[frame.full] = masses.get(frame.full, 0) + (Fraction(s) / denom if exact else s / denom)
+    return MassFunction(frame, masses)
+
+
+def _chi2_quantile(alpha: float, d: int, quantile: str) -> float:
+    # chdtri(k, p) is the χ²_k quantile of order 1 − p; scipy.special avoids importing scipy.stats
+    from scipy.special import chdtri
+
+    if not 0 < alpha < 1:
+        raise EBFError(f"alpha must lie in (0, 1), got {alpha}")
+    if quantile == "goodman":
+        return float(chdtri(1, alpha / d))
+    if quantile == "thesis":
+        return float(chdtri(1, alpha))
+    raise EBFError(f"quantile must be 'goodman' (order 1 − α/d, Goodman 1965) or 'thesis' (order 1 − α), got {quantile!r}")
+
+
+def goodman_intervals(counts, alpha: float = 0.05, quantile: str = "goodman") -> tuple[np.ndarray, np.ndarray]:
+    """Goodman's simultaneous confidence intervals [P⁻(x_i), P⁺(x_i)] (Eq. 5.27–5.29).
+
+    P^∓(x_i) = (a + 2n_i ∓ √Δ_i) / (2(n + a)), Δ_i = a (a + 4 n_i (n − n_i) / n), with ``a``
+    the χ²₁ quantile of order 1 − α/d (``quantile="goodman"``) or 1 − α (``"thesis"``); see the
+    module docstring. For n = 0 the intervals are [0, 1]. ``counts`` may be a batch of shape
+    (..., d): every row gets its own intervals (vectorised).
+    """
+    n = np.asarray(counts, dtype=float)
+    if n.ndim == 0 or n.shape[-1] == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
+        raise EBFError("counts must be an array (..., d) of finite, non-negative numbers, d >= 1")
+    total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
+    a = _chi2_quantile(alpha, d, quantile)
+    empty = total == 0
+    safe = np.where(empty, 1.0, total)
+    delta = a * (a + 4 * n * (safe - n) / safe)
+    root = np.sqrt(np.maximum(delta, 0.0))
+    lower = np.clip((a + 2 * n - root) / (2 * (safe + a)), 0.0, 1.0)
+    upper = np.clip((a + 2 * n + root) / (2 * (safe + a)), 0.0, 1.0)
+    return np.where(empty, 0.0, lower), np.where(empty, 1.0, upper)
+
+
+def lower_probabilities(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """P⁻(X) for every X ⊆ Θ (dense, by mask) induced by singleton intervals: the bounds of constraint (5.31).
+
+    For probability intervals the lower probability of a set is
+    P⁻(X) = max(Σ_{x∈X} P⁻(x), 1 − Σ_{x∉X} P⁺(x)) (de Campos, Huete and Moral 1994), the bound
+    Denœux (2006) uses in constraint (5.31).
+    """
+    lo, up = np.asarray(lower, float), np.asarray(upper, float)
+    d = lo.size
+    if d > MAX_LP_ELEMENTS + 6:
+        raise EBFError(f"lower probabilities of all 2^{d} sets are too many; use belmax_ordered for large frames")
+    masks = np.arange(1 << d, dtype=np.int64)
+    member = ((masks[:, None] >> np.arange(d)) & 1).astype(bool)
+    inside = member @ lo
+    outside = (~member) @ up
+    return np.clip(np.maximum(inside, 1 - outside), 0.0, 1.0)
+
+
+def _clean(frame: Frame, masks: np.ndarray, masses: np.ndarray) -> MassFunction:
+    """A mass function from LP output: clip solver noise (|m| < 1e-10), renormalize the rounding."""
+    masses = np.where(np.abs(masses) < 1e-10, 0.0, masses)
+    if np.any(masses < 0):
+        raise MassError("the solution has negative masses (solver failure); please report this input")
+    return MassFunction.from_arrays(frame, masks, masses / masses.sum())
+
+
+def belmax(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+    """Denœux's BelMax: the belief function maximizing Σ_X bel(X) subject to bel ≤ P⁻ (Eq. 5.30–5.33).
+
+    Solved exactly as a linear program over the masses of all non-empty subsets with
+    ``scipy.optimize.linprog`` (HiGHS). The objective Σ_X bel(X) = Σ_A m(A)·2^{d−|A|}, because A
+    contributes to every superset. The lower probabilities of all sets come from
+    :func:`lower_probabilities` of Goodman's intervals. Feasible frames: d ≤ 14.
+    """
+    from scipy.optimize import linprog
+
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    d = frame.n
+    if d > MAX_LP_ELEMENTS:
+        raise EBFError(f"the BelMax LP has 2^{d} variables; for d > {MAX_LP_ELEMENTS} use belmax_ordered (BelMax*)")
+    lo, up = goodman_intervals(n, alpha, quantile)
+    Plow = lower_probabilities(lo, up)
+    A = np.arange(1, 1 << d, dtype=np.int64)  # variables: non-empty focal sets
+    X = np.arange(1, (1 << d) - 1, dtype=np.int64)  # constraints: ∅ ≠ X ⊂ Θ
+    # bel(X) = Σ_{A ⊆ X} m(A): constraint matrix entry [X, A] = (A ⊆ X)
+    sub = (A[None, :] & ~X[:, None]) == 0
+    cost = -(2.0 ** (d - popcount(A)))
+    res = linprog(cost, A_ub=sub.astype(float), b_ub=Plow[X], A_eq=np.ones((1, A.size)), b_eq=[1.0],
+                  bounds=(0, None), method="highs")
+    if res.status != 0:
+        raise EBFError(f"the BelMax linear program failed: {res.message}")
+    return _clean(frame, A, res.x)
+
+
+def _interval_masks(d: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    i, k = np.triu_indices(d)
+    masks = np.array([((1 << (int(kk) + 1)) - 1) ^ ((1 << int(ii)) - 1) for ii, kk in zip(i, k)], dtype=object if d > 63 else np.int64)
+    return i, k, masks
+
+
+def _interval_lower(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """P⁻(X_{i:k}) for all intervals, as a (d+1, d+1) table with zeros for empty intervals (i > k)."""
+    d = lo.size
+    clo = np.concatenate(([0.0], np.cumsum(lo)))
+    cup = np.concatenate(([0.0], np.cumsum(up)))
+    i, k = np.meshgrid(np.arange(d + 1), np.arange(d + 1), indexing="ij")
+    inside = clo[np.minimum(k + 1, d)] - clo[np.minimum(i, d)]
+    outside = cup[d] - (cup[np.minimum(k + 1, d)] - cup[np.minimum(i, d)])
+    P = np.clip(np.maximum(inside, 1 - outside), 0.0, 1.0)
+    return np.where(i <= k, P, 0.0)
+
+
+def belmax_ordered(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+    """BelMax* for an ordered frame x_1 < … < x_d: only intervals X_{i:k} are focal (Eq. 5.34–5.35).
+
+    m(X_{i:k}) = P⁻_{i:k} − P⁻_{i+1:k} − P⁻_{i:k−1} + P⁻_{i+1:k−1} (with the terms of empty
+    intervals 0), the closed-form solution of the BelMax LP restricted to d(d+1)/2 interval focal
+    sets. Linear algebra on a (d, d) table: d = 100 is instant.
+    """
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    d = frame.n
+    lo, up = goodman_intervals(n, alpha, quantile)
+    P = _interval_lower(lo, up)
+    i, k, masks = _interval_masks(d)
+    def at(a, b):
+        return np.where((a <= b) & (a < d) & (b >= 0), P[np.clip(a, 0, d), np.clip(b, 0, d)], 0.0)
+    m = at(i, k) - at(i + 1, k) - at(i, k - 1) + at(i + 1, k - 1)
+    # Eq. (5.34) spells out the cases i = k and i + 1 = k; with P⁻ of the empty interval = 0 they are this one formula
+    return _clean(frame, masks, m)
+
+
+def possibility_of(probabilities) -> np.ndarray:
+    """poss(x_i) = Σ_k min(P(x_i), P(x_k)) (Eq. 5.38), the possibility of the q-least committed
+    isopignistic function of P."""
+    p = np.asarray(probabilities, dtype=object if any(isinstance(x, Fraction) for x in probabilities) else float)
+    if p.dtype == object:
+        return np.array([sum(min(a, b) for b in p) for a in p], dtype=object)
+    return np.minimum(p[:, None], p[None, :]).sum(axis=1)
+
+
+def isopignistic_consonant(frame: Frame | str, probabilities) -> MassFunction:
+    """The q-least committed consonant mass function whose pignistic transform is P (Eq. 5.38–5.39).
+
+    Built from the possibility distribution of :func:`possibility_of` through its level sets
+    (5.39); exact for Fraction probabilities.
+    """
+    frame = as_frame(frame)
+    probs = list(probabilities.values()) if isinstance(probabilities, dict) else list(probabilities)
+    if len(probs) != frame.n:
+        raise EBFError(f"expected {frame.n} probabilities, got {len(probs)}")
+    return MassFunction.from_possibility(frame, list(possibility_of(probs)))
+
+
+def mcd(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+    """Most committed dominating consonant function, exact (Eq. 5.40–5.41).
+
+    poss*(x_i) = max_{P ∈ S(n)} Σ_k min(P(x_i), P(x_k)): with auxiliary t_k ≤ P(x_i), t_k ≤ P(x_k)
+    this is a linear program in 2d variables (P inside Goodman's box, Σ P = 1), one per element.
+    """
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    lo, up = goodman_intervals(n, alpha, quantile)
+    # the LP optimum carries solver rounding (~1e-16); snap it so equal levels stay equal
+    poss = np.round(np.minimum(_mcd_possibility(lo, up), 1.0), 12)
+    return MassFunction.from_possibility(frame, list(poss))
+
+
+def _mcd_possibility(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
+    from scipy.optimize import linprog
+
+    d = lo.size
+    poss = np.empty(d)
+    eye = np.eye(d)
+    for i in range(d):
+        # variables [P_1..P_d, t_1..t_d]; maximize Σ t
+        cost = np.concatenate((np.zeros(d), -np.ones(d)))
+        A_ub = np.vstack((
+            np.hstack((-np.outer(np.ones(d), eye[i]), eye)),  # t_k − P_i ≤ 0
+            np.hstack((-eye, eye)),                            # t_k − P_k ≤ 0
+        ))
+        A_eq = np.concatenate((np.ones(d), np.zeros(d)))[None, :]
+        bounds = [(l, u) for l, u in zip(lo, up)] + [(0, None)] * d
+        res = linprog(cost, A_ub=A_ub, b_ub=np.zeros(2 * d), A_eq=A_eq, b_eq=[1.0], bounds=bounds, method="highs")
+        if res.status != 0:
+            raise EBFError(f"the MCD linear program failed for element {i}: {res.message}")
+        poss[i] = -res.fun
+    return poss
+
+
+def mcd_approx(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+    """MCD*, the upper bound poss~*(x_i) = min(1, Σ_k min(P⁺(x_i), P⁺(x_k))) of poss* (Eq. 5.42)."""
+    frame = as_frame(frame)
+    n = _counts(frame, counts)
+    _, up = goodman_intervals(n, alpha, quantile)
+    return MassFunction.from_possibility(frame, list(np.minimum(1.0, possibility_of(up))))
+
+
+def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quantile: str = "goodman",
+                             empty: str = "raise") -> np.ndarray:
+    """pl({x_i}) of a construction without building the mass function — what classification needs.
+
+    ``method`` in ``"ml"``, ``"laplace"``, ``"idm"``, ``"belmax_ordered"``, ``"mcd_approx"``. Linear or
+    quadratic in d, so d = 100 (or more) is cheap. ``counts`` may be a batch (..., d) — e.g. the
+    class × action × feature histograms of Sect. 5.5 — and then every row is done at once.
+
+    ``empty`` says what ML does with a row without observations (5.19 is undefined there):
+    ``"raise"`` or ``"uniform"`` (1/d, the no-information answer of a probabilist). The other
+    methods are defined at n = 0 (Laplace uniform, IDM, BelMax* and MCD* vacuous).
+    """
+    n = np.asarray(counts, dtype=float)
+    if n.ndim == 0 or n.shape[-1] == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
+        raise EBFError("counts must be an array (..., d) of finite, non-negative numbers, d >= 1")
+    total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
+    if method == "ml":
+        if (total == 0).any():
+            if empty == "uniform":
+                return np.where(total == 0, 1.0 / d, n / np.where(total == 0, 1.0, total))
+            if empty != "raise":
+                raise EBFError(f"empty must be 'raise' or 'uniform', got {empty!r}")
+            raise EBFError("maximum likelihood needs at least one observation (or pass empty='uniform')")
+        return n / total
+    if not s > 0:
+        raise EBFError(f"the smoothing parameter s must be > 0, got {s}")
+    if method == "laplace":
+        return (n + s) / (total + s * d)
+    if method == "idm":
+        return (n + s) / (total + s)
+    if method == "mcd_approx":
+        _, up = goodman_intervals(n, alpha, quantile)
+        return np.minimum(1.0, np.minimum(up[..., :, None], up[..., None, :]).sum(axis=-1))
+    if method == "belmax_ordered":
+        # pl(x_j) = Σ_{i ≤ j ≤ k} m(X_{i:k}); with the masses of (5.34) the double sum telescopes to
+        # P⁻(Θ) − P⁻(X_{1:j−1}) − P⁻(X_{j+1:d}) = 1 − P⁻(left of x_j) − P⁻(right of x_j): O(d) per row.
+        # (The masses are ≥ 0 because P⁻ of probability intervals is 2-monotone; checked against
+        # the mass function of belmax_ordered in the tests.)
+        lo, up = goodman_intervals(n, alpha, quantile)
+        zero = np.zeros(lo.shape[:-1] + (1,))
+        clo = np.concatenate((zero, np.cumsum(lo, axis=-1)), axis=-1)  # Σ_{i<j} lo_i
+        cup = np.concatenate((zero, np.cumsum(up, axis=-1)), axis=-1)
+        Lo, Up = clo[..., -1:], cup[..., -1:]
+        left = np.maximum(clo[..., :-1], 1 - (Up - cup[..., :-1]))          # P⁻(X_{1:j−1}), 0-based X_{0:j−1}
+        right = np.maximum(Lo - clo[..., 1:], 1 - cup[..., 1:])              # P⁻(X_{j+1:d})
+        left = np.where(np.arange(d) == 0, 0.0, np.clip(left, 0.0, 1.0))    # the empty interval has P⁻ = 0
+        right = np.where(np.arange(d) == d - 1, 0.0, np.clip(right, 0.0, 1.0))
+        return np.clip(1.0 - left - right, 0.0, 1.0)
+    raise EBFError(f"unknown method {method!r}; choose ml, laplace, idm, belmax_ordered or mcd_approx")

@@ -1,0 +1,96 @@
+"""Independent repetitions of an experiment, run through a standard ``concurrent.futures.Executor``.
+
+The book repeats runs that do not depend on each other — SLAM runs × rules (Fig. 4.13), filter runs
+(Fig. 3.8, 3.12), recognition folds (Fig. 5.6, 5.11). :func:`run_repetitions` maps a function over
+such runs with any executor that has ``map``: by default a process pool over the local cores, or a
+thread pool, or ``dask.distributed.Client(...).get_executor()`` for a cluster. Each run carries its
+own seed in its arguments, so the results are identical to the serial run, whatever executes them.
+No scheduler of our own: ordering, pickling and failures are the executor's.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
+from typing import Any
+
+from .errors import EBFError
+
+__all__ = ["run_repetitions", "default_workers"]
+
+
+def default_workers() -> int:
+    """Number of worker processes of the default pool: the cores this process may use.
+
+    Returns
+    -------
+    int
+        ``len(os.sched_getaffinity(0))`` where available, else ``os.cpu_count()`` (at least 1).
+    """
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _call(fn: Callable[..., Any], args: Sequence[Any]) -> Any:
+    return fn(*args)
+
+
+def run_repetitions(fn: Callable[..., Any], runs: Iterable[Sequence[Any]], executor: Executor | None = None, *,
+                    workers: int | None = None) -> list[Any]:
+    """``[fn(*args) for args in runs]``, with the calls spread over an executor.
+
+    Parameters
+    ----------
+    fn : callable
+        The experiment of one run. With a process pool it must be picklable (a module-level function
+        of ``ebf`` or ``data_generators``, or a ``functools.partial`` of one).
+    runs : iterable of argument tuples
+        One tuple per run; put each run's seed (or its ``numpy.random.Generator``) in it, so that a
+        run's result does not depend on which worker computes it or in which order.
+    executor : concurrent.futures.Executor, optional
+        Anything with ``Executor.map``: a ``ProcessPoolExecutor``, a ``ThreadPoolExecutor``, or
+        ``dask.distributed.Client(...).get_executor()``. The caller keeps ownership (it is not shut
+        down). Default: a process pool of ``workers`` processes, created and shut down here.
+    workers : int, optional
+        Size of the default pool (default :func:`default_workers`); ``workers=1`` runs the calls
+        serially in this process, without a pool.
+
+    Returns
+    -------
+    list
+        The results, in the order of ``runs``.
+
+    Raises
+    ------
+    EBFError
+        If ``fn`` is not callable, ``workers`` is not a positive integer, or both ``executor`` and
+        ``workers`` are given.
+
+    Examples
+    --------
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> with ThreadPoolExecutor(2) as pool:
+    ...     run_repetitions(pow, [(2, 3), (3, 2)], pool)
+    [8, 9]
+    >>> run_repetitions(pow, [(2, 3), (3, 2)], workers=1)
+    [8, 9]
+    """
+    if not callable(fn):
+        raise EBFError(f"fn must be callable, got {type(fn).__name__}")
+    if executor is not None and workers is not None:
+        raise EBFError("pass either an executor or a number of workers for the default pool, not both")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise EBFError(f"workers must be a positive integer, got {workers!r}")
+    runs = [tuple(r) for r in runs]
+    if executor is not None:
+        if not hasattr(executor, "map"):
+            raise EBFError(f"executor must be a concurrent.futures.Executor (with .map), got {type(executor).__name__}")
+        return list(executor.map(_call, [fn] * len(runs), runs))
+    n = default_workers() if workers is None else workers
+    if n == 1 or len(runs) <= 1:
+        return [fn(*r) for r in runs]
+    with ProcessPoolExecutor(max_workers=min(n, len(runs))) as pool:
+        return list(pool.map(_call, [fn] * len(runs), runs))
