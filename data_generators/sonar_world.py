@@ -1,17 +1,32 @@
-"""A seeded sonar-robot simulator for the SLAM experiments of thesis Sect. 4.5 (our own; the thesis used MRPT).
+"""A seeded sonar-robot simulator for the SLAM experiments of thesis Sect. 4.5 (our own code; the thesis used MRPT).
 
-Worlds are lists of wall segments; the ground truth occupancy grid is their rasterization.
-A differential-drive robot follows a list of waypoints with a simple feedback controller,
-issuing controls u = (v, ω) every Δt = 15 ms (the thesis' Δt, Sect. 4.4.1). Its true motion is
-the thesis' motion model, x_t = g(x_{t−1}, u_t) + ε_u with Σ_u = diag(σ_x², σ_y², σ_φ²)·Δt
-(Eq. 4.24–4.27, σ_x = σ_y = 1.6 cm/√s, σ_φ = 0.48°/√s), so the recorded controls are the odometry
-and the filter's motion model is exactly right.
+Worlds are lists of wall segments; the ground truth occupancy grid is their rasterization. A
+differential-drive robot follows a list of waypoints with a simple feedback controller, issuing
+controls u = (v, ω) every Δt = 15 ms (the thesis' Δt, Sect. 4.4.1). The output is an
+:class:`ebf.slam.SlamRun`, the record :func:`ebf.slam.run_slam` accepts.
 
-Every ``scan_every`` control steps (10, i.e. a scan every 150 ms) eight sonars at the robot's
-centre, mounted every 45°, fire 30° cones. A sonar's range is the closest wall hit by any of
-``rays`` rays spread evenly across its cone, plus Gaussian noise (σ = 5 cm); with probability
-``p_random`` (2 %) the reading is replaced by a uniform one on [0, z_max]; readings at or beyond
-z_max = 5 m (no echo) are reported as exactly z_max.
+Where each parameter comes from (fixed before any SLAM result was looked at):
+
+* **Sonars** — as the thesis (Sect. 4.5): eight sonars at the robot's centre, every 45°, 30° cones,
+  z_max = ``ebf.slam.Z_MAX`` = 5 m (the thesis gives no range; one constant for simulator and
+  model). Like MRPT's ``COccupancyGridMap2D::sonarSimulator`` (the simulator of the thesis' MRPT
+  Gridmap Navigation Simulator), each cone casts round(1 + 30°/1°) = 31 rays spread over the
+  opening, adds Gaussian range noise to each ray and reports the *shortest* ray. The noise
+  (σ = 5 cm per ray) is our choice: MRPT takes it from its configuration, the thesis does not
+  state it. A reading beyond z_max (no echo) is reported as z_max; with probability ``p_random``
+  = 2 % a reading is replaced by a uniform one on [0, z_max] (our choice, the random readings of
+  Eq. 4.29–4.30).
+* **Odometry error** — MRPT's simulated robot (``CVehicleSimul_DiffDriven``) separates the true
+  motion from the reported odometry by a random and a systematic (bias) part. Here the random part
+  is the thesis' motion model (Eq. 4.25–4.27: Σ_u = diag(σ_x², σ_y², σ_φ²)·Δt, σ_x = σ_y = 1.6 cm/√s,
+  σ_φ = 0.48°/√s), which the filter knows; the systematic part (:class:`OdometryError`) is not
+  known to the filter: per run, the true speed is the reported one scaled by 1 + s_v, the true turn
+  rate the reported one scaled by 1 + s_ω plus a bias b_ω, with s_v, s_ω ~ N(0, 1 %²) and
+  b_ω ~ N(0, (0.05°/s)²) — our choice, of the size of the uncalibrated wheel-diameter and wheel-base
+  errors of differential-drive robots (a few per cent at most), so that dead reckoning drifts by
+  metres over a run of minutes but stays a fair baseline. MRPT's own defaults (1 mm/s and
+  0.001°/s of bias) are far smaller; the thesis does not give the values it used.
+  ``OdometryError(0, 0, 0)`` gives the old behaviour (the filter's motion model exactly right).
 
 World 1 (the thesis' Fig. 4.8 is missing; this one is ours): a rectangular ring corridor,
 24 m × 16 m outside, 2.6 m wide, with niches and pillars along its walls so that the corridor
@@ -34,16 +49,19 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ebf.errors import EBFError
+from ebf.slam.cones import eight_sonar_mounts
+from ebf.slam.fastslam import SlamRun
 from ebf.slam.gridmap import GridSpec
 from ebf.slam.motion import MotionModel, motion_g, wrap_angle
-from ebf.slam.cones import eight_sonar_mounts
+from ebf.slam.sonar import Z_MAX
+from ebf.validation import as_finite_array, check_count, check_real, check_rng
 
-__all__ = ["World", "SonarRun", "world1", "world2", "make_world", "rasterize", "follow_waypoints",
+__all__ = ["World", "OdometryError", "world1", "world2", "make_world", "rasterize", "follow_waypoints",
            "simulate_scans", "simulate", "load_run", "main"]
 
 DT = 0.015          #: control period Δt in seconds (thesis Sect. 4.4.1)
 SCAN_EVERY = 10     #: control steps per sonar scan (150 ms)
-Z_MAX = 5.0         #: sonar maximum range in metres
+MRPT_RAYS = 31      #: rays per 30° cone, round(1 + aperture / 1°) as in MRPT's sonar simulator
 
 
 @dataclass(frozen=True)
@@ -159,13 +177,90 @@ def rasterize(world: World, grid: GridSpec | None = None) -> np.ndarray:
     return occ
 
 
+@dataclass(frozen=True)
+class OdometryError:
+    """The systematic odometry error of a simulated robot, unknown to the filter (see the module docstring).
+
+    Per run, s_v ~ N(0, v_scale_sd²), s_ω ~ N(0, omega_scale_sd²) and b_ω ~ N(0, omega_bias_sd²) are
+    drawn once; the robot reports u = (v, ω) but moves with (v (1 + s_v), ω (1 + s_ω) + b_ω).
+
+    Attributes
+    ----------
+    v_scale_sd : float
+        Standard deviation of the relative speed error (default 1 %).
+    omega_scale_sd : float
+        Standard deviation of the relative turn-rate error (default 1 %).
+    omega_bias_sd : float
+        Standard deviation of the turn-rate bias in rad/s (default 0.05°/s).
+
+    Raises
+    ------
+    EBFError
+        If a value is negative or not finite.
+    """
+
+    v_scale_sd: float = 0.01
+    omega_scale_sd: float = 0.01
+    omega_bias_sd: float = float(np.deg2rad(0.05))
+
+    def __post_init__(self) -> None:
+        for name in ("v_scale_sd", "omega_scale_sd", "omega_bias_sd"):
+            check_real(getattr(self, name), f"OdometryError.{name}", low=0.0)
+
+    def draw(self, rng: np.random.Generator) -> tuple[float, float, float]:
+        """One run's (s_v, s_ω, b_ω).
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+
+        Returns
+        -------
+        tuple of float
+        """
+        check_rng(rng)
+        z = rng.standard_normal(3)
+        return (float(z[0] * self.v_scale_sd), float(z[1] * self.omega_scale_sd), float(z[2] * self.omega_bias_sd))
+
+
 def follow_waypoints(world: World, rng: np.random.Generator, motion: MotionModel = MotionModel(),
                      v_max: float = 0.6, w_max: float = 0.9, dt: float = DT, tol: float = 0.25,
-                     max_steps: int = 200_000):
+                     max_steps: int = 200_000, bias: tuple[float, float, float] = (0.0, 0.0, 0.0)):
     """Drive the waypoints with a feedback controller on the true pose; true motion is Eq. (4.25).
 
-    Returns ``controls`` (T, 2) and ``poses`` (T+1, 3) with poses[t] = g(poses[t−1], controls[t−1]) + ε_u.
+    Parameters
+    ----------
+    world : World
+    rng : numpy.random.Generator
+        Source of the motion noise.
+    motion : MotionModel
+        The random part of the motion (the thesis' model, Eq. 4.25–4.27).
+    v_max, w_max : float
+        Speed limits (m/s, rad/s).
+    dt : float
+        Control period.
+    tol : float
+        Distance at which a waypoint counts as reached.
+    max_steps : int
+        Step limit (per waypoint and in total).
+    bias : (s_v, s_ω, b_ω)
+        The systematic odometry error (:meth:`OdometryError.draw`): the true motion uses
+        (v (1 + s_v), ω (1 + s_ω) + b_ω) while the reported control is (v, ω).
+
+    Returns
+    -------
+    controls : ndarray (T, 2)
+        The reported controls (odometry).
+    poses : ndarray (T + 1, 3)
+        True poses: poses[t] = g(poses[t−1], true control) + ε_u.
+
+    Raises
+    ------
+    EBFError
+        If a waypoint is not reached within ``max_steps``.
     """
+    check_rng(rng)
+    s_v, s_w, b_w = (float(b) for b in bias)
     pose = world.start.astype(float).copy()
     scale = np.sqrt(np.diag(motion.covariance(dt)))
     controls, poses = [], [pose.copy()]
@@ -179,7 +274,8 @@ def follow_waypoints(world: World, rng: np.random.Generator, motion: MotionModel
             w = float(np.clip(2.0 * err, -w_max, w_max))
             v = v_max * max(0.0, np.cos(err)) ** 4 * min(1.0, dist / 0.5 + 0.3) if abs(err) < np.pi / 3 else 0.0
             u = np.array([v, w])
-            pose = motion_g(pose, u, dt) + rng.standard_normal(3) * scale
+            true_u = np.array([v * (1 + s_v), w * (1 + s_w) + b_w])
+            pose = motion_g(pose, true_u, dt) + rng.standard_normal(3) * scale
             controls.append(u)
             poses.append(pose.copy())
         else:
@@ -207,104 +303,138 @@ def _ray_hits(origins, angles, segments, z_max, chunk: int = 20_000):
     return out
 
 
-def simulate_scans(poses, world: World, rng: np.random.Generator, mounts=None, half_angle=np.deg2rad(15.0),
-                   rays: int = 7, noise: float = 0.05, p_random: float = 0.02, z_max: float = Z_MAX) -> np.ndarray:
-    """Sonar readings (N, B) for poses (N, 3): closest hit over ``rays`` rays per cone, noise, random readings."""
-    poses = np.atleast_2d(poses)
-    mounts = eight_sonar_mounts() if mounts is None else np.asarray(mounts, float)
-    offsets = np.linspace(-half_angle, half_angle, rays)
+def simulate_scans(poses, world: World, rng: np.random.Generator, mounts=None, half_angle: float = np.deg2rad(15.0),
+                   rays: int = MRPT_RAYS, noise: float = 0.05, p_random: float = 0.02, z_max: float = Z_MAX) -> np.ndarray:
+    """Sonar readings (N, B) for poses (N, 3), as MRPT's sonar simulator: the shortest of ``rays`` noisy rays.
+
+    Parameters
+    ----------
+    poses : array_like (N, 3)
+        True poses.
+    world : World
+    rng : numpy.random.Generator
+    mounts : array_like (B,), optional
+        Mount angles (default: eight sonars every 45°).
+    half_angle : float
+        Half the opening angle (15°: 30° cones).
+    rays : int
+        Rays per cone, spread evenly over [−half_angle, half_angle).
+    noise : float
+        Standard deviation of each ray's range noise in metres.
+    p_random : float
+        Chance that a reading is replaced by a uniform one on [0, z_max].
+    z_max : float
+        Maximum range; farther readings are reported as exactly z_max.
+
+    Returns
+    -------
+    ndarray (N, B)
+        Readings in [0, z_max].
+
+    Raises
+    ------
+    EBFError
+        Invalid poses, counts or parameters.
+    """
+    check_rng(rng)
+    poses = as_finite_array(np.atleast_2d(np.asarray(poses, dtype=float)), "poses", shape=(None, 3))
+    mounts = eight_sonar_mounts() if mounts is None else as_finite_array(mounts, "mounts", ndim=1)
+    rays = check_count(rays, "rays", 1)
+    half_angle = check_real(half_angle, "half_angle", low=0.0, high=np.pi, high_open=True)
+    noise = check_real(noise, "noise", low=0.0)
+    p_random = check_real(p_random, "p_random", low=0.0, high=1.0)
+    z_max = check_real(z_max, "z_max", low=0.0, low_open=True)
+    offsets = -half_angle + 2 * half_angle * np.arange(rays) / rays if rays > 1 else np.zeros(1)
     angles = poses[:, 2, None, None] + mounts[None, :, None] + offsets[None, None, :]      # (N, B, R)
     N, B, R = angles.shape
     origins = np.repeat(poses[:, :2], B * R, axis=0)
-    d = _ray_hits(origins, angles.ravel(), world.segments, z_max).reshape(N, B, R).min(axis=-1)
-    z = d + rng.standard_normal(d.shape) * noise
-    rand = rng.random(d.shape) < p_random
-    z = np.where(rand, rng.uniform(0, z_max, d.shape), z)
+    d = _ray_hits(origins, angles.ravel(), world.segments, z_max).reshape(N, B, R)
+    d = d + rng.standard_normal(d.shape) * noise
+    z = d.min(axis=-1)
+    rand = rng.random(z.shape) < p_random
+    z = np.where(rand, rng.uniform(0, z_max, z.shape), z)
     return np.clip(np.where(z >= z_max, z_max, z), 0.0, z_max)
 
 
-@dataclass
-class SonarRun:
-    """One simulated run: everything a SLAM filter and its evaluation need.
+def load_run(path) -> SlamRun:
+    """Read a run written by :meth:`ebf.slam.SlamRun.save` (or the command line).
 
-    ``scan_steps[n]`` is the control-time index of scan n (poses[scan_steps[n]] is the true pose
-    when it was taken); the controls before scan n are controls[scan_steps[n−1]:scan_steps[n]].
+    Parameters
+    ----------
+    path : str or path-like
+        The .npz file.
+
+    Returns
+    -------
+    SlamRun
+
+    Raises
+    ------
+    EBFError
+        If the file's arrays do not form a valid run.
     """
-
-    controls: np.ndarray
-    dt: float
-    poses: np.ndarray
-    scan_steps: np.ndarray
-    scans: np.ndarray
-    mounts: np.ndarray
-    truth: np.ndarray
-    grid: GridSpec
-    segments: np.ndarray
-    z_max: float
-    info: dict = field(default_factory=dict)
-
-    @property
-    def true_scan_poses(self) -> np.ndarray:
-        return self.poses[self.scan_steps]
-
-    def odometry_poses(self) -> np.ndarray:
-        """Dead reckoning at every scan: the controls integrated by the noise-free motion g (Eq. 4.24)
-        from the true start pose — the baseline a SLAM filter should beat.
-
-        g turns first and then drives, so the heading after control t is φ₀ + Σ_{i≤t} ω_i Δt and
-        the position adds v_t Δt along it: two cumulative sums instead of a loop over the controls.
-        """
-        x0, y0, phi0 = self.poses[0]
-        v, w = self.controls[:, 0], self.controls[:, 1]
-        phi = phi0 + np.concatenate(([0.0], np.cumsum(w * self.dt)))
-        x = x0 + np.concatenate(([0.0], np.cumsum(np.cos(phi[1:]) * v * self.dt)))
-        y = y0 + np.concatenate(([0.0], np.cumsum(np.sin(phi[1:]) * v * self.dt)))
-        return np.column_stack((x, y, phi))[self.scan_steps]
-
-    def controls_before(self, n: int) -> np.ndarray:
-        """The controls between scan n−1 and scan n (empty for n = 0)."""
-        if n == 0:
-            return self.controls[:0]
-        return self.controls[self.scan_steps[n - 1]:self.scan_steps[n]]
-
-    def truncated(self, n_scans: int) -> "SonarRun":
-        """The first ``n_scans`` scans of the run."""
-        last = self.scan_steps[n_scans - 1]
-        return SonarRun(self.controls[:last], self.dt, self.poses[:last + 1], self.scan_steps[:n_scans],
-                        self.scans[:n_scans], self.mounts, self.truth, self.grid, self.segments, self.z_max,
-                        dict(self.info, truncated_to=n_scans))
-
-    def save(self, path) -> None:
-        np.savez_compressed(path, controls=self.controls, dt=self.dt, poses=self.poses, scan_steps=self.scan_steps,
-                            scans=self.scans, mounts=self.mounts, truth=self.truth, grid_shape=np.array(self.grid.shape),
-                            resolution=self.grid.resolution, origin=np.array(self.grid.origin), segments=self.segments,
-                            z_max=self.z_max, info=np.array(repr(self.info)))
-
-
-def load_run(path) -> SonarRun:
-    """Read a run written by :meth:`SonarRun.save` (or the CLI)."""
     f = np.load(path)
     grid = GridSpec(tuple(int(v) for v in f["grid_shape"]), float(f["resolution"]), tuple(float(v) for v in f["origin"]))
-    return SonarRun(f["controls"], float(f["dt"]), f["poses"], f["scan_steps"], f["scans"], f["mounts"], f["truth"],
-                    grid, f["segments"], float(f["z_max"]), {"saved_info": str(f["info"])})
+    return SlamRun(f["controls"], float(f["dt"]), f["poses"], f["scan_steps"], f["scans"], f["mounts"], f["truth"],
+                   grid, f["segments"], float(f["z_max"]), {"saved_info": str(f["info"])})
 
 
 def simulate(world: int | World = 1, seed: int = 0, resolution: float = 0.15, scan_every: int = SCAN_EVERY,
-             **scan_options) -> SonarRun:
-    """Simulate a whole run in ``world`` (1, 2 or a :class:`World`) with ``np.random.default_rng(seed)``."""
-    w = make_world(world, resolution) if isinstance(world, int) else world
+             odometry: OdometryError = OdometryError(), **scan_options) -> SlamRun:
+    """Simulate a whole run in ``world`` (1, 2 or a :class:`World`) with ``np.random.default_rng(seed)``.
+
+    Parameters
+    ----------
+    world : int or World
+    seed : int
+        Seed of everything random in the run (odometry error, motion noise, readings).
+    resolution : float
+        Cell size of the worlds' grids (when ``world`` is a number).
+    scan_every : int
+        Control periods per scan (10: a scan every 150 ms).
+    odometry : OdometryError
+        The systematic odometry error (``OdometryError(0, 0, 0)``: none).
+    **scan_options
+        Passed to :func:`simulate_scans` (mounts, half_angle, rays, noise, p_random, z_max).
+
+    Returns
+    -------
+    SlamRun
+        ``info`` records the world, the seed, scan_every and the drawn odometry error.
+
+    Raises
+    ------
+    EBFError
+        Invalid arguments.
+    """
+    w = make_world(world, resolution) if isinstance(world, (int, np.integer)) and not isinstance(world, bool) else world
+    if not isinstance(w, World):
+        raise EBFError(f"world must be 1, 2 or a World, got {world!r}")
+    seed = check_count(seed, "seed", 0)
+    scan_every = check_count(scan_every, "scan_every", 1)
+    if not isinstance(odometry, OdometryError):
+        raise EBFError(f"odometry must be an OdometryError, got {type(odometry).__name__}")
     rng = np.random.default_rng(seed)
-    controls, poses = follow_waypoints(w, rng)
+    bias = odometry.draw(rng)
+    controls, poses = follow_waypoints(w, rng, bias=bias)
     steps = np.arange(0, len(poses), scan_every)
     z_max = scan_options.get("z_max", Z_MAX)
     mounts = scan_options.pop("mounts", None)
     mounts = eight_sonar_mounts() if mounts is None else np.asarray(mounts, float)
     scans = simulate_scans(poses[steps], w, rng, mounts=mounts, **scan_options)
-    return SonarRun(controls, DT, poses, steps, scans, mounts, rasterize(w), w.grid, w.segments, z_max,
-                    {"world": w.name, "seed": seed, "scan_every": scan_every})
+    return SlamRun(controls, DT, poses, steps, scans, mounts, rasterize(w), w.grid, w.segments, z_max,
+                   {"world": w.name, "seed": seed, "scan_every": scan_every,
+                    "odometry_bias": dict(zip(("s_v", "s_omega", "b_omega"), bias))})
 
 
 def main(argv=None) -> None:
+    """Command line: simulate a run and save it as .npz (see the module docstring).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments (default: ``sys.argv[1:]``).
+    """
     p = argparse.ArgumentParser(description="Simulate a sonar robot run (thesis Sect. 4.5) and save it as .npz")
     p.add_argument("--world", type=int, default=1, choices=(1, 2))
     p.add_argument("--out", required=True)

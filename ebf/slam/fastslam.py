@@ -40,10 +40,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import EBFError
+from ..errors import EBFError, ShapeError
 from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, normalize_channels, bayesian_prior_map, combine_channels,
                       pignistic_occupancy, vacuous_map)
 from .motion import MotionModel, sample_motion
@@ -51,16 +52,160 @@ from ..samples import RESAMPLING_METHODS, effective_sample_size
 from ..samples import resample as resample_weights
 from .cones import candidate_widths, checked_mounts, cone_geometry, cone_rows, eight_sonar_mounts, sonar_cones
 from .sonar import SonarModel, border_discount, cause_plausibility, importance_weight_kernel, inverse_model_kernel
-from ..validation import check_option, check_rng
+from ..validation import as_finite_array, check_count, check_index, check_option, check_real, check_rng
 
 #: cones end this many σ_z behind their reading (see EvidentialFastSLAM._weigh_and_update)
 TAIL_SIGMAS = 10.0
 
-__all__ = ["EvidentialFastSLAM", "TiledMaps", "SlamResult", "run_slam",
-           "position_errors", "map_accuracy", "covered_cells", "map_from_known_poses", "scan_plausibility"]
+__all__ = ["SlamRun", "EvidentialFastSLAM", "TiledMaps", "SlamResult", "run_slam", "slam_repetition",
+           "position_errors", "map_accuracy", "covered_cells", "map_from_known_poses", "scan_plausibility",
+           "LocalizationProfile", "localization_profile", "lineage_counts"]
 
 
 _CELL = np.dtype((np.void, 32))   # one cell, four float64 masses, as a single item
+
+
+@dataclass(frozen=True)
+class SlamRun:
+    """One recorded SLAM run: what a filter needs (odometry and scans) and what its evaluation needs (truth).
+
+    The typed record that crosses from ``data_generators.sonar_world`` (which produces it) into
+    :func:`run_slam` and :func:`map_from_known_poses` (which accept it). Its arrays are made
+    read-only, so a run can be shared by many filters and workers without being changed.
+
+    Attributes
+    ----------
+    controls : ndarray (T, 2)
+        The odometry u_t = (v, ω) of every control period (what the robot *reports*; with a
+        systematic odometry error the true motion differs, see ``data_generators.sonar_world``).
+    dt : float
+        Control period Δt in seconds (Sect. 4.4.1).
+    poses : ndarray (T + 1, 3)
+        The true poses (x, y, φ) before and after each control.
+    scan_steps : ndarray (N,)
+        ``poses[scan_steps[n]]`` is the true pose at scan n; the controls before scan n are
+        ``controls[scan_steps[n − 1]:scan_steps[n]]``.
+    scans : ndarray (N, B)
+        Sonar readings in [0, z_max] (z_max = no echo).
+    mounts : ndarray (B,)
+        Sonar mount angles relative to the heading.
+    truth : ndarray (H, W) of bool
+        Ground-truth occupancy of ``grid``.
+    grid : GridSpec
+    segments : ndarray (S, 4)
+        The world's wall segments (x₁, y₁, x₂, y₂).
+    z_max : float
+        Maximum sonar range (Eq. 4.5), the same constant the simulator and the model use.
+    info : dict
+        Provenance (world, seed, simulator parameters).
+
+    Raises
+    ------
+    ShapeError
+        If the arrays' shapes do not fit together or hold NaN/inf.
+    """
+
+    controls: np.ndarray
+    dt: float
+    poses: np.ndarray
+    scan_steps: np.ndarray
+    scans: np.ndarray
+    mounts: np.ndarray
+    truth: np.ndarray
+    grid: GridSpec
+    segments: np.ndarray
+    z_max: float
+    info: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        put = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen dataclass)
+        controls = as_finite_array(self.controls, "SlamRun.controls", shape=(None, 2))
+        poses = as_finite_array(self.poses, "SlamRun.poses", shape=(len(controls) + 1, 3))
+        steps = as_finite_array(self.scan_steps, "SlamRun.scan_steps", ndim=1, dtype=np.int64)
+        mounts = as_finite_array(self.mounts, "SlamRun.mounts", ndim=1)
+        scans = as_finite_array(self.scans, "SlamRun.scans", shape=(len(steps), len(mounts)))
+        if not isinstance(self.grid, GridSpec):
+            raise ShapeError(f"SlamRun.grid must be a GridSpec, got {type(self.grid).__name__}")
+        truth = np.asarray(self.truth)
+        if truth.dtype != bool or truth.shape != tuple(self.grid.shape):
+            raise ShapeError(f"SlamRun.truth must be a bool array of the grid's shape {tuple(self.grid.shape)}, "
+                             f"got {truth.dtype} {truth.shape}")
+        if len(steps) and (steps.min() < 0 or steps.max() > len(controls) or np.any(np.diff(steps) < 0)):
+            raise ShapeError("SlamRun.scan_steps must be non-decreasing indices into poses")
+        put("z_max", check_real(self.z_max, "SlamRun.z_max", low=0, low_open=True))
+        put("dt", check_real(self.dt, "SlamRun.dt", low=0, low_open=True))
+        if np.any(scans < 0) or np.any(scans > self.z_max):
+            raise ShapeError(f"SlamRun.scans must lie in [0, z_max = {self.z_max}]")
+        segments = as_finite_array(self.segments, "SlamRun.segments", shape=(None, 4))
+        for name, value in (("controls", controls), ("poses", poses), ("scan_steps", steps), ("scans", scans),
+                            ("mounts", mounts), ("truth", truth), ("segments", segments)):
+            value = np.array(value)          # a private copy, then read-only
+            value.setflags(write=False)
+            put(name, value)
+
+    @property
+    def n_scans(self) -> int:
+        """N, the number of scans."""
+        return len(self.scans)
+
+    @property
+    def true_scan_poses(self) -> np.ndarray:
+        """The true pose (N, 3) at every scan."""
+        return self.poses[self.scan_steps]
+
+    def odometry_poses(self) -> np.ndarray:
+        """Dead reckoning at every scan: the controls integrated by the noise-free motion g (Eq. 4.24).
+
+        Integrated from the true start pose — the baseline a SLAM filter should beat. g turns first
+        and then drives, so the heading after control t is φ₀ + Σ_{i≤t} ω_i Δt and the position adds
+        v_t Δt along it: two cumulative sums instead of a loop over the controls.
+
+        Returns
+        -------
+        ndarray (N, 3)
+        """
+        x0, y0, phi0 = self.poses[0]
+        v, w = self.controls[:, 0], self.controls[:, 1]
+        phi = phi0 + np.concatenate(([0.0], np.cumsum(w * self.dt)))
+        x = x0 + np.concatenate(([0.0], np.cumsum(np.cos(phi[1:]) * v * self.dt)))
+        y = y0 + np.concatenate(([0.0], np.cumsum(np.sin(phi[1:]) * v * self.dt)))
+        return np.column_stack((x, y, phi))[self.scan_steps]
+
+    def controls_before(self, n: int) -> np.ndarray:
+        """The controls (T_n, 2) between scan n − 1 and scan n (none for n = 0).
+
+        Raises
+        ------
+        SubsetError
+            If ``n`` is not a scan index.
+        """
+        n = int(check_index(n, self.n_scans, "n"))
+        if n == 0:
+            return self.controls[:0]
+        return self.controls[self.scan_steps[n - 1]:self.scan_steps[n]]
+
+    def truncated(self, n_scans: int) -> "SlamRun":
+        """The first ``n_scans`` scans of the run (1 ≤ n_scans ≤ N).
+
+        Raises
+        ------
+        EBFError
+            If ``n_scans`` is not an integer in [1, N].
+        """
+        n_scans = check_count(n_scans, "n_scans", 1)
+        if n_scans > self.n_scans:
+            raise EBFError(f"the run has {self.n_scans} scans; cannot keep {n_scans}")
+        last = self.scan_steps[n_scans - 1]
+        return SlamRun(self.controls[:last], self.dt, self.poses[:last + 1], self.scan_steps[:n_scans],
+                       self.scans[:n_scans], self.mounts, self.truth, self.grid, self.segments, self.z_max,
+                       dict(self.info, truncated_to=n_scans))
+
+    def save(self, path) -> None:
+        """Write the run to ``path`` as a compressed .npz (read back by ``data_generators.sonar_world.load_run``)."""
+        np.savez_compressed(path, controls=self.controls, dt=self.dt, poses=self.poses, scan_steps=self.scan_steps,
+                            scans=self.scans, mounts=self.mounts, truth=self.truth, grid_shape=np.array(self.grid.shape),
+                            resolution=self.grid.resolution, origin=np.array(self.grid.origin), segments=self.segments,
+                            z_max=self.z_max, info=np.array(repr(self.info)))
 
 
 class TiledMaps:
@@ -264,57 +409,98 @@ class EvidentialFastSLAM:
                  mounts=None, sonar: SonarModel = SonarModel(), motion: MotionModel = MotionModel(), dt: float = 0.015,
                  resampling: str = "multinomial", ess_threshold: float | None = None, tile: int = 8,
                  chunk_cells: int = 16384):
-        if rule not in RULES:
-            raise EBFError(f"unknown combination rule {rule!r}; choose one of {', '.join(RULES)}")
+        check_option(rule, RULES, "rule")
         check_rng(rng)
-        if int(n_particles) < 1:
-            raise EBFError(f"n_particles must be at least 1, got {n_particles!r}")
+        n_particles = check_count(n_particles, "n_particles", 1)
         check_option(resampling, RESAMPLING_METHODS, "resampling")
-        if ess_threshold is not None and not 0 < ess_threshold <= 1:
-            raise EBFError(f"ess_threshold must lie in (0, 1] or be None, got {ess_threshold!r}")
-        self.grid, self.K, self.rule, self.rng = grid, int(n_particles), rule, rng
+        if ess_threshold is not None:
+            ess_threshold = check_real(ess_threshold, "ess_threshold", low=0, high=1, low_open=True)
+        if not isinstance(sonar, SonarModel) or not isinstance(motion, MotionModel):
+            raise EBFError("sonar and motion must be a SonarModel and a MotionModel")
+        if not isinstance(grid, GridSpec):
+            raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
+        start = as_finite_array(start, "start pose", shape=(3,))
+        if mounts is not None:
+            mounts = as_finite_array(mounts, "mounts", ndim=1)
+        self.grid, self.K, self.rule, self.rng = grid, n_particles, rule, rng
         self.mounts = checked_mounts(eight_sonar_mounts() if mounts is None else mounts, sonar)
-        self.sonar, self.motion, self.dt = sonar, motion, float(dt)
+        self.sonar, self.motion = sonar, motion
+        self.dt = check_real(dt, "dt", low=0, low_open=True)
         self.resampling, self.ess_threshold = resampling, ess_threshold
         prior = bayesian_prior_map(1)[0] if rule == "bayesian" else vacuous_map(1)[0]
-        self.store = TiledMaps(grid, self.K, prior, tile)
-        if int(chunk_cells) < 1:
-            raise EBFError(f"chunk_cells must be a positive number of cells, got {chunk_cells!r}")
-        self.chunk_cells = int(chunk_cells)
-        self.poses = np.tile(np.asarray(start, dtype=float), (self.K, 1))
+        self.store = TiledMaps(grid, self.K, prior, check_count(tile, "tile", 1))
+        self.chunk_cells = check_count(chunk_cells, "chunk_cells", 1)
+        self.poses = np.tile(start, (self.K, 1))
         self.log_weights = np.zeros(self.K)
         self.history_poses = [self.poses.copy()]
         self.history_parents = [np.arange(self.K)]
         self.last_weights = np.full(self.K, 1.0 / self.K)
+        #: per corrected scan: spread (std) of the scan's log-weights, ESS of the accumulated weights
+        #: before resampling, and how many distinct particles the resampling kept (K if not resampled)
+        self.diagnostics: dict[str, list] = {"log_weight_spread": [], "ess": [], "survivors": []}
         self.timings = {"cones": 0.0, "weights": 0.0, "update": 0.0, "resample": 0.0, "predict": 0.0}
 
     # -- the four steps --------------------------------------------------------------------------
     def predict(self, controls) -> None:
-        """Prediction (Eq. 4.12): move every particle through the controls since the last scan."""
+        """Prediction (Eq. 4.12): move every particle through the controls since the last scan.
+
+        Parameters
+        ----------
+        controls : array_like (T, 2)
+            The controls u = (v, ω) since the last scan, one row per control period ``dt``
+            (T may be 0).
+
+        Raises
+        ------
+        ShapeError
+            If ``controls`` is not a finite (T, 2) array (a (2, 3) array is not read as (3, 2)).
+        """
+        controls = as_finite_array(controls, "controls", shape=(None, 2))
         t0 = time.perf_counter()
-        for u in np.asarray(controls, dtype=float).reshape(-1, 2):
+        for u in controls:
             self.poses = sample_motion(self.poses, u, self.dt, self.motion, self.rng)
         self.timings["predict"] += time.perf_counter() - t0
 
     def correct(self, scan, resample: bool = True) -> np.ndarray:
-        """Weights (4.13) from the current maps, map update (4.19), then resampling; returns the step's weights."""
-        z = np.asarray(scan, dtype=float).ravel()
-        if z.shape != self.mounts.shape:
-            raise EBFError(f"a scan needs one reading per sonar ({len(self.mounts)}), got {z.shape}")
-        if np.any(~np.isfinite(z)) or np.any(z < 0):
-            raise EBFError("sonar readings must be finite and non-negative")
+        """Weights (4.13) from the current maps, map update (4.19), then resampling (Fig. 4.2 lines 4–12).
+
+        Parameters
+        ----------
+        scan : array_like (B,)
+            One reading per sonar, in [0, ∞); readings beyond z_max are read as z_max (no echo).
+        resample : bool
+            Whether this step may resample (always, or when ESS < ess_threshold·K).
+
+        Returns
+        -------
+        ndarray (K,)
+            The step's importance weights pl(z_t) of Eq. (4.41) (not normalized).
+
+        Raises
+        ------
+        ShapeError
+            If the scan has not one finite, non-negative reading per sonar.
+        """
+        z = as_finite_array(scan, "scan", shape=self.mounts.shape)
+        if np.any(z < 0):
+            raise ShapeError("sonar readings must be non-negative")
         log_w = self._weigh_and_update(np.minimum(z, self.sonar.z_max))     # times itself
         t3 = time.perf_counter()
         self.log_weights = self.log_weights + log_w
         w = np.exp(self.log_weights - self.log_weights.max())
         self.last_weights = w / w.sum()
+        ess = float(effective_sample_size(w))
         parents = np.arange(self.K)
-        if resample and (self.ess_threshold is None or effective_sample_size(w) < self.ess_threshold * self.K):
+        if resample and (self.ess_threshold is None or ess < self.ess_threshold * self.K):
             parents = resample_weights(w, self.K, self.rng, self.resampling)
             self._resample(parents)
             self.log_weights = np.zeros(self.K)
         self.history_poses.append(self.poses.copy())
         self.history_parents.append(parents)
+        d = self.diagnostics
+        d["log_weight_spread"].append(float(np.std(log_w)))
+        d["ess"].append(ess)
+        d["survivors"].append(int(len(np.unique(parents))))
         t4 = time.perf_counter()
         self.timings["resample"] += t4 - t3
         return np.exp(log_w)
@@ -383,7 +569,22 @@ class EvidentialFastSLAM:
         return log_w
 
     def step(self, controls, scan, resample: bool = True) -> np.ndarray:
-        """One step of Fig. 4.2: prediction, weights, map update, resampling."""
+        """One step of Fig. 4.2: :meth:`predict`, then :meth:`correct` (weights, map update, resampling).
+
+        Parameters
+        ----------
+        controls : array_like (T, 2)
+            Controls since the last scan.
+        scan : array_like (B,)
+            The scan.
+        resample : bool
+            Whether the step may resample.
+
+        Returns
+        -------
+        ndarray (K,)
+            The step's importance weights (Eq. 4.41).
+        """
         self.predict(controls)
         return self.correct(scan, resample)
 
@@ -404,9 +605,18 @@ class EvidentialFastSLAM:
         """Slot of the most likely particle: the highest weight of the last step."""
         return int(np.argmax(self.last_weights))
 
+    def _slot(self, k) -> int:
+        return self.best if k is None else int(check_index(k, self.K, "particle k"))
+
     def path(self, k: int | None = None) -> np.ndarray:
-        """The path x_{0:t} of particle ``k`` (default: the most likely), read back through the parents."""
-        k = self.best if k is None else int(k)
+        """The path x_{0:t} (t + 1, 3) of particle ``k`` (default: the most likely), read back through the parents.
+
+        Raises
+        ------
+        SubsetError
+            If ``k`` is not in [0, K).
+        """
+        k = self._slot(k)
         out = np.empty((len(self.history_poses), 3))
         for t in range(len(self.history_poses) - 1, -1, -1):
             out[t] = self.history_poses[t][k]
@@ -414,8 +624,14 @@ class EvidentialFastSLAM:
         return out
 
     def map(self, k: int | None = None) -> np.ndarray:
-        """The map of particle ``k`` (default: the most likely) as an (H, W, 4) array (a copy)."""
-        return self.store.dense(self.best if k is None else int(k))
+        """The map of particle ``k`` (default: the most likely) as an (H, W, 4) array (a copy).
+
+        Raises
+        ------
+        SubsetError
+            If ``k`` is not in [0, K).
+        """
+        return self.store.dense(self._slot(k))
 
     def dense_maps(self) -> np.ndarray:
         """All K maps as one (K, H, W, 4) array (a copy)."""
@@ -428,16 +644,47 @@ class EvidentialFastSLAM:
 
 @dataclass
 class SlamResult:
-    """The outcome of :func:`run_slam`."""
+    """The outcome of :func:`run_slam`.
+
+    Attributes
+    ----------
+    rule : str
+        The map-update rule.
+    estimates : ndarray (N, 3)
+        Pose of the highest-weighted particle at every scan (its weight from that scan).
+    path : ndarray (N, 3)
+        The full path of the final most likely particle.
+    errors : ndarray (N,)
+        Position error of ``estimates`` against the true poses (Fig. 4.10, 4.13).
+    map : ndarray (H, W, 4)
+        Map of the final most likely particle.
+    seconds : float
+        Wall time of the filter loop.
+    copies : int
+        Tiles copied on write (see :class:`TiledMaps`).
+    timings : dict
+        Seconds spent in each part of the step.
+    log_weight_spread, ess, survivors : ndarray (N,)
+        Per scan: the standard deviation of the scan's log-weights over the particles, the ESS
+        1/Σw̄² of the accumulated weights before resampling, and how many distinct particles the
+        resampling kept (the localization diagnostic of the filter).
+    lineages : ndarray (N,)
+        ``lineages[t]``: how many distinct particles of scan t are ancestors of the final particle
+        set (path degeneracy; see :func:`lineage_counts`).
+    """
 
     rule: str
-    estimates: np.ndarray        # (T, 3) pose of the highest-weighted particle at every scan
-    path: np.ndarray             # (T, 3) the full path of the final most likely particle
-    errors: np.ndarray           # (T,) position error of ``estimates`` against the truth
-    map: np.ndarray              # (H, W, 4) map of the final most likely particle
+    estimates: np.ndarray
+    path: np.ndarray
+    errors: np.ndarray
+    map: np.ndarray
     seconds: float
-    copies: int                  # tiles copied on write (see TiledMaps)
+    copies: int
     timings: dict = field(default_factory=dict)
+    log_weight_spread: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    ess: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    survivors: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    lineages: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
 def position_errors(true_poses, estimates) -> np.ndarray:
@@ -465,17 +712,62 @@ def map_accuracy(m, truth, rule: str = "conjunctive") -> dict:
             "occupied_hit_rate": tpr, "free_hit_rate": tnr, "observed_cells": int(observed.sum())}
 
 
-def run_slam(run, n_particles: int, rule: str, rng: np.random.Generator, n_scans: int | None = None,
+def _checked_run(run) -> SlamRun:
+    if not isinstance(run, SlamRun):
+        raise EBFError(f"run must be an ebf.slam.SlamRun (made by data_generators.sonar_world.simulate), "
+                       f"got {type(run).__name__}")
+    return run
+
+
+def _scan_count(run: SlamRun, n_scans) -> int:
+    if n_scans is None:
+        return run.n_scans
+    return min(check_count(n_scans, "n_scans", 1), run.n_scans)
+
+
+def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator, n_scans: int | None = None,
              progress: bool = False, keep: dict | None = None, **options) -> SlamResult:
-    """Run evidential FastSLAM over a simulated run (``data_generators.sonar_world.SonarRun``).
+    """Run evidential FastSLAM (Fig. 4.2) over a recorded run.
 
     The first scan is taken at the start pose (no prediction); the last step is not resampled, so
-    that the most likely particle's map and path are those the last weights refer to. Pass a dict
-    as ``keep`` to get the filter itself back in ``keep["filter"]`` (e.g. to inspect its maps).
+    that the most likely particle's map and path are those the last weights refer to.
+
+    Parameters
+    ----------
+    run : SlamRun
+        The run (``data_generators.sonar_world.simulate``); the filter sees its controls, scans,
+        mounts, Δt and start pose only.
+    n_particles : int
+        K ≥ 1.
+    rule : str
+        Map-update rule (:data:`ebf.slam.RULES`).
+    rng : numpy.random.Generator
+    n_scans : int, optional
+        Use only the first ``n_scans`` scans (at least 1).
+    progress : bool
+        Show a tqdm progress bar.
+    keep : dict, optional
+        If given, ``keep["filter"]`` receives the filter (e.g. to inspect its maps).
+    **options
+        Passed to :class:`EvidentialFastSLAM` (sonar, motion, resampling, ess_threshold, ...).
+
+    Returns
+    -------
+    SlamResult
+
+    Raises
+    ------
+    EBFError
+        If ``run`` is not a :class:`SlamRun`, ``n_scans`` is not a positive integer, or an option
+        is invalid (the filter's own checks).
     """
-    n = len(run.scans) if n_scans is None else min(int(n_scans), len(run.scans))
+    run = _checked_run(run)
+    n = _scan_count(run, n_scans)
     slam = EvidentialFastSLAM(run.grid, n_particles, rule, rng, start=run.poses[0], mounts=run.mounts, dt=run.dt,
                               **options)
+    if slam.sonar.z_max != run.z_max:
+        raise EBFError(f"the sonar model's z_max ({slam.sonar.z_max}) differs from the run's ({run.z_max}); "
+                       "readings of z_max mean 'no echo', so they must agree")
     if keep is not None:
         keep["filter"] = slam
     est = np.empty((n, 3))
@@ -491,15 +783,101 @@ def run_slam(run, n_particles: int, rule: str, rng: np.random.Generator, n_scans
         est[i] = best_before[slam.best]
     seconds = time.perf_counter() - t0
     truth = run.poses[run.scan_steps[:n]]
+    d = slam.diagnostics
     return SlamResult(rule, est, slam.path(), position_errors(truth, est), slam.map(), seconds, slam.copies,
-                      dict(slam.timings))
+                      dict(slam.timings), np.array(d["log_weight_spread"]), np.array(d["ess"]),
+                      np.array(d["survivors"]), lineage_counts(slam)[1:])
 
 
-def map_from_known_poses(run, rule: str = "conjunctive", n_scans: int | None = None,
-                         sonar: SonarModel = SonarModel()) -> np.ndarray:
-    """Mapping without localization: the map (H, W, 4) built by the update (4.19) from the *true*
-    poses of a simulated run (``run.true_scan_poses``) — the best map the sensor model can give."""
-    n = len(run.scans) if n_scans is None else min(int(n_scans), len(run.scans))
+def slam_repetition(run: SlamRun, n_particles: int, rule: str, seed: int, n_scans: int | None = None,
+                    **options) -> SlamResult:
+    """One repetition of an experiment: :func:`run_slam` with ``np.random.default_rng(seed)``.
+
+    A module-level function, so that :func:`ebf.run_repetitions` can send it to a process pool;
+    the run's seed is an argument, so the result does not depend on the worker (Fig. 4.13's runs ×
+    rules).
+
+    Parameters
+    ----------
+    run, n_particles, rule, n_scans, **options
+        As for :func:`run_slam`.
+    seed : int
+        Seed of the filter's generator.
+
+    Returns
+    -------
+    SlamResult
+
+    Raises
+    ------
+    EBFError
+        As :func:`run_slam`; also if ``seed`` is not a non-negative integer.
+
+    Examples
+    --------
+    >>> import ebf  # doctest: +SKIP
+    >>> ebf.run_repetitions(ebf.slam.slam_repetition, [(run, 10, "conjunctive", s) for s in range(4)])  # doctest: +SKIP
+    """
+    return run_slam(run, n_particles, rule, np.random.default_rng(check_count(seed, "seed", 0)), n_scans, **options)
+
+
+def lineage_counts(slam: EvidentialFastSLAM) -> np.ndarray:
+    """For each step t, how many distinct particles of step t are ancestors of today's K particles.
+
+    Read back through the stored parents; ``out[-1]`` is the number of distinct current particles
+    (K), and a count of 1 at t means that all paths agree up to t (path degeneracy, which per-step
+    resampling causes when the weights hardly differ).
+
+    Parameters
+    ----------
+    slam : EvidentialFastSLAM
+
+    Returns
+    -------
+    ndarray (t + 1,) of int
+    """
+    if not isinstance(slam, EvidentialFastSLAM):
+        raise EBFError(f"lineage_counts needs an EvidentialFastSLAM, got {type(slam).__name__}")
+    alive = np.arange(slam.K)
+    out = np.empty(len(slam.history_parents), dtype=np.int64)
+    for t in range(len(slam.history_parents) - 1, -1, -1):
+        alive = np.unique(alive)
+        out[t] = len(alive)
+        alive = slam.history_parents[t][alive]
+    return out
+
+
+def map_from_known_poses(run: SlamRun, rule: str = "conjunctive", n_scans: int | None = None,
+                         sonar: SonarModel | None = None) -> np.ndarray:
+    """Mapping without localization: the map built by the update (4.19) from the *true* poses.
+
+    The best map the sensor model can give from the run's scans (``run.true_scan_poses``).
+
+    Parameters
+    ----------
+    run : SlamRun
+    rule : str
+        Map-update rule.
+    n_scans : int, optional
+        Use the first ``n_scans`` scans (at least 1).
+    sonar : SonarModel, optional
+        The sensor model (default: ``SonarModel(z_max=run.z_max)``).
+
+    Returns
+    -------
+    ndarray (H, W, 4)
+
+    Raises
+    ------
+    EBFError
+        If ``run`` is not a :class:`SlamRun`, ``n_scans`` is invalid, or the model's z_max differs
+        from the run's.
+    """
+    run = _checked_run(run)
+    n = _scan_count(run, n_scans)
+    sonar = SonarModel(z_max=run.z_max) if sonar is None else sonar
+    if not isinstance(sonar, SonarModel) or sonar.z_max != run.z_max:
+        raise EBFError("sonar must be a SonarModel with the run's z_max")
     # one particle that is moved to the true pose before every scan; nothing random is drawn
     s = EvidentialFastSLAM(run.grid, 1, rule, np.random.default_rng(0), start=run.poses[0], mounts=run.mounts,
                            sonar=sonar)
@@ -512,14 +890,133 @@ def map_from_known_poses(run, rule: str = "conjunctive", n_scans: int | None = N
 
 def scan_plausibility(m, poses, scan, grid: GridSpec, mounts, rule: str = "conjunctive",
                       sonar: SonarModel = SonarModel()) -> np.ndarray:
-    """The importance weight pl(z_t) of one scan (Eq. 4.41–4.49) for each of ``poses`` (n, 3),
-    all against the same fixed map ``m`` (H, W, 4) — e.g. to see how sharply a scan localizes."""
-    poses = np.atleast_2d(np.asarray(poses, dtype=float))
+    """The importance weight pl(z_t) of one scan (Eq. 4.41–4.49) for each of ``poses``, against one fixed map.
+
+    Parameters
+    ----------
+    m : array_like (H, W, 4)
+        The map (cells as in :mod:`ebf.slam.gridmap`).
+    poses : array_like (n, 3)
+        Candidate poses.
+    scan : array_like (B,)
+        One reading per sonar.
+    grid : GridSpec
+    mounts : array_like (B,)
+    rule : str
+        The rule whose normalization applies (conflict is normalized away for the conjunctive and
+        cautious maps, Sect. 4.4.2).
+    sonar : SonarModel
+
+    Returns
+    -------
+    ndarray (n,)
+        pl(z_t) from each pose (not normalized) — e.g. to see how sharply a scan localizes.
+
+    Raises
+    ------
+    ShapeError
+        If the map does not have the grid's shape or ``poses`` is not a finite (n, 3) array.
+    """
+    poses = as_finite_array(np.atleast_2d(np.asarray(poses, dtype=float)), "poses", shape=(None, 3))
+    if not isinstance(grid, GridSpec):
+        raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
+    m = as_finite_array(m, "map", shape=tuple(grid.shape) + (4,))
     n = len(poses)
+    if n == 0:
+        return np.zeros(0)
     s = EvidentialFastSLAM(grid, n, rule, np.random.default_rng(0), mounts=mounts, sonar=sonar)
-    s.load_maps(np.broadcast_to(np.asarray(m, dtype=float), (n,) + tuple(grid.shape) + (4,)))
+    s.load_maps(np.broadcast_to(m, (n,) + tuple(grid.shape) + (4,)))
     s.poses[:] = poses
     return s.correct(scan, resample=False)           # weights from the maps before their update
+
+
+class LocalizationProfile(NamedTuple):
+    """Log-weights of scans from shifted poses against a map built from the true poses.
+
+    ``x``, ``y`` (n_scans, len(offsets)) and ``heading`` (n_scans, len(angles)) hold
+    log pl(z_t) (Eq. 4.41) from the true pose shifted by each offset along x, along y, and turned
+    by each angle; each row has its value at zero offset subtracted.
+    """
+
+    offsets: np.ndarray
+    angles: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray
+    scans: np.ndarray
+
+    def mean(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The profiles averaged over the scans: (x, y, heading)."""
+        return self.x.mean(axis=0), self.y.mean(axis=0), self.heading.mean(axis=0)
+
+    def peaks(self) -> tuple[float, float, float]:
+        """Where the averaged profiles peak: (x offset in m, y offset in m, heading offset in rad)."""
+        mx, my, mh = self.mean()
+        return float(self.offsets[np.argmax(mx)]), float(self.offsets[np.argmax(my)]), float(self.angles[np.argmax(mh)])
+
+
+def localization_profile(run: SlamRun, i_map: int, probe, offsets=None, angles=None, rule: str = "conjunctive",
+                         sonar: SonarModel | None = None) -> LocalizationProfile:
+    """The localization diagnostic: how a scan's weight changes when the pose is shifted.
+
+    The map is built from the true poses of scans 0 … i_map − 1 (:func:`map_from_known_poses`);
+    each probed scan is then weighted (Eq. 4.41–4.49) from its true pose shifted along x, along y,
+    and turned. Where model and simulator agree, the profiles averaged over the scans peak at zero
+    offset; how much they drop within a few centimetres or degrees says how strongly one scan can
+    separate the particles of one step.
+
+    Parameters
+    ----------
+    run : SlamRun
+    i_map : int
+        Number of scans the map is built from (≥ 1).
+    probe : iterable of int
+        Indices of the scans to weigh (not used for the map: each must be ≥ i_map).
+    offsets : array_like, optional
+        Position offsets in metres (default ±0.6 m in 5 cm steps).
+    angles : array_like, optional
+        Heading offsets in radians (default ±10° in 1° steps).
+    rule : str
+    sonar : SonarModel, optional
+        Default ``SonarModel(z_max=run.z_max)``.
+
+    Returns
+    -------
+    LocalizationProfile
+
+    Raises
+    ------
+    EBFError
+        Invalid run, indices (SubsetError), or offsets that do not contain 0 (ShapeError).
+    """
+    run = _checked_run(run)
+    i_map = check_count(i_map, "i_map", 1)
+    probe = check_index(np.atleast_1d(np.asarray(list(probe) if not np.isscalar(probe) else probe)),
+                        run.n_scans, "probe")
+    if probe.size == 0 or probe.min() < i_map:
+        raise EBFError(f"probe scans must be given and come after the {i_map} mapped scans")
+    offsets = np.round(np.arange(-0.6, 0.6001, 0.05), 10) if offsets is None else offsets
+    angles = np.deg2rad(np.arange(-10, 11, 1.0)) if angles is None else angles
+    offsets = as_finite_array(offsets, "offsets", ndim=1)
+    angles = as_finite_array(angles, "angles", ndim=1)
+    if not (np.any(offsets == 0) and np.any(angles == 0)):
+        raise ShapeError("offsets and angles must contain 0 (the true pose)")
+    sonar = SonarModel(z_max=run.z_max) if sonar is None else sonar
+    known = map_from_known_poses(run, rule, n_scans=i_map, sonar=sonar)
+    truth = run.true_scan_poses
+    O, A = len(offsets), len(angles)
+    out = np.empty((3, len(probe), max(O, A)))
+    for j, i in enumerate(probe):
+        p = np.repeat(truth[i][None], 2 * O + A, axis=0)
+        p[:O, 0] += offsets
+        p[O:2 * O, 1] += offsets
+        p[2 * O:, 2] += angles
+        logw = np.log(scan_plausibility(known, p, run.scans[i], run.grid, run.mounts, rule, sonar))
+        zero = logw[int(np.flatnonzero(offsets == 0)[0])]
+        out[0, j, :O] = logw[:O] - zero
+        out[1, j, :O] = logw[O:2 * O] - zero
+        out[2, j, :A] = logw[2 * O:] - zero
+    return LocalizationProfile(offsets, angles, out[0, :, :O], out[1, :, :O], out[2, :, :A], probe)
 
 
 def covered_cells(path, mounts, grid: GridSpec, sonar: SonarModel = SonarModel()) -> np.ndarray:

@@ -43,8 +43,13 @@ from ..errors import EBFError
 from .gridmap import FREE, OCC, THETA, GridSpec, normalized_cells
 from ..mass import MassFunction
 
+#: Maximum sonar range in metres (Eq. 4.5): the one constant of the simulator
+#: (``data_generators.sonar_world``) and the model (:class:`SonarModel`). A reading of z_max
+#: means "no echo".
+Z_MAX = 5.0
+
 __all__ = [
-    "SonarModel", "cause_plausibility", "max_range_plausibility", "causes", "forward_plausibility",
+    "Z_MAX", "SonarModel", "cause_plausibility", "max_range_plausibility", "causes", "forward_plausibility",
     "importance_weight", "importance_weight_recursive", "importance_weight_brute_force",
     "importance_weight_kernel", "inverse_model", "inverse_model_kernel", "inverse_model_by_gbt",
     "border_discount", "discount_cells",
@@ -76,7 +81,7 @@ class SonarModel:
 
     sigma_z: float = 0.125
     eps_r: float = 0.2
-    z_max: float = 5.0
+    z_max: float = Z_MAX
     pi_c: float = 0.4
     half_angle: float = float(np.deg2rad(15.0))
     border_start: float = 0.5

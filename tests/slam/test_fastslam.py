@@ -250,13 +250,123 @@ def test_mapping_with_known_poses_and_scan_plausibility(small_run):
 
 def test_bad_arguments():
     g = ebf.slam.GridSpec((4, 4), 1.0)
-    with pytest.raises(ebf.EBFError, match="unknown combination rule"):
+    with pytest.raises(ebf.OptionError, match="rule='mean'"):
         ebf.slam.EvidentialFastSLAM(g, 3, "mean", np.random.default_rng(0))
-    with pytest.raises(ebf.EBFError, match="Generator"):
+    with pytest.raises(ebf.RandomStateError, match="Generator"):
         ebf.slam.EvidentialFastSLAM(g, 3, "dempster", 0)
     s = ebf.slam.EvidentialFastSLAM(g, 3, "dempster", np.random.default_rng(0))
-    with pytest.raises(ebf.EBFError, match="one reading per sonar"):
+    with pytest.raises(ebf.ShapeError, match="scan must have shape"):
         s.correct(np.ones(3))
+
+
+G4 = ebf.slam.GridSpec((20, 20), 0.5)
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"start": (np.nan, 0.0, 0.0)}, ebf.ShapeError, "start pose must be finite"),
+    ({"start": (np.inf, 0.0, 0.0)}, ebf.ShapeError, "start pose must be finite"),
+    ({"start": (0.0, 0.0)}, ebf.ShapeError, "start pose must have shape"),
+    ({"dt": -0.1}, ebf.EBFError, "dt must be >"),
+    ({"dt": float("nan")}, ebf.EBFError, "dt must be finite"),
+    ({"mounts": [0.0, np.nan]}, ebf.ShapeError, "mounts must be finite"),
+    ({"n_particles": 0}, ebf.EBFError, "n_particles must be >= 1"),
+    ({"n_particles": 2.5}, ebf.EBFError, "n_particles must be an integer"),
+    ({"ess_threshold": float("nan")}, ebf.EBFError, "ess_threshold must be finite"),
+    ({"resampling": "stratified"}, ebf.OptionError, "resampling"),
+])
+def test_filter_rejects_bad_construction(kwargs, error, match):
+    # regression (issue 11): these used to run on silently with NaN poses
+    args = {"n_particles": 3, "start": (5.0, 5.0, 0.0)} | kwargs
+    with pytest.raises(error, match=match):
+        ebf.slam.EvidentialFastSLAM(G4, args.pop("n_particles"), "conjunctive", np.random.default_rng(0), **args)
+
+
+def test_filter_rejects_bad_controls_and_indices():
+    s = ebf.slam.EvidentialFastSLAM(G4, 3, "conjunctive", np.random.default_rng(0), start=(5.0, 5.0, 0.0))
+    with pytest.raises(ebf.ShapeError, match=r"controls must have shape \(any, 2\), got \(2, 3\)"):
+        s.predict(np.zeros((2, 3)))                       # used to be read as (3, 2)
+    with pytest.raises(ebf.ShapeError, match=r"got \(3,\)"):
+        s.predict(np.zeros(3))                            # used to crash inside numpy
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        s.predict([[0.1, np.nan]])
+    s.predict(np.zeros((0, 2)))                           # no controls: nothing moves
+    assert np.all(s.poses == [5.0, 5.0, 0.0])
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        s.correct(np.full(8, np.nan))
+    with pytest.raises(ebf.ShapeError, match="non-negative"):
+        s.correct(-np.ones(8))
+    with pytest.raises(ebf.SubsetError, match=r"particle k must lie in \[0, 3\)"):
+        s.map(99)                                         # used to be an IndexError
+    with pytest.raises(ebf.SubsetError):
+        s.path(99)
+    with pytest.raises(ebf.SubsetError):
+        s.path(-1)                                        # no silent wrap-around to the last particle
+    assert s.map(2).shape == (20, 20, 4) and s.path(0).shape == (1, 3)
+
+
+def test_run_slam_checks_its_run(small_run):
+    with pytest.raises(ebf.EBFError, match="SlamRun"):
+        ebf.slam.run_slam({"scans": []}, 3, "conjunctive", np.random.default_rng(0))
+    with pytest.raises(ebf.EBFError, match="n_scans"):
+        ebf.slam.run_slam(small_run, 3, "conjunctive", np.random.default_rng(0), n_scans=0)
+    with pytest.raises(ebf.EBFError, match="z_max"):
+        ebf.slam.run_slam(small_run, 3, "conjunctive", np.random.default_rng(0), sonar=ebf.slam.SonarModel(z_max=4.0))
+    with pytest.raises(ebf.EBFError, match="z_max"):
+        ebf.slam.map_from_known_poses(small_run, sonar=ebf.slam.SonarModel(z_max=4.0))
+
+
+def test_slam_run_record_is_typed_and_read_only(small_run):
+    assert isinstance(small_run, ebf.slam.SlamRun) and small_run.z_max == ebf.slam.Z_MAX == ebf.slam.SonarModel().z_max
+    with pytest.raises(ValueError):
+        small_run.scans[0, 0] = 1.0                       # arrays are read-only
+    with pytest.raises(AttributeError):
+        small_run.dt = 0.1                                # frozen
+    bad = dict(controls=small_run.controls, dt=small_run.dt, poses=small_run.poses, scan_steps=small_run.scan_steps,
+               scans=small_run.scans, mounts=small_run.mounts, truth=small_run.truth, grid=small_run.grid,
+               segments=small_run.segments, z_max=small_run.z_max)
+    with pytest.raises(ebf.ShapeError, match="poses must have shape"):
+        ebf.slam.SlamRun(**(bad | {"poses": small_run.poses[:-1]}))
+    with pytest.raises(ebf.ShapeError, match="scans must lie in"):
+        ebf.slam.SlamRun(**(bad | {"scans": small_run.scans + 10}))
+    with pytest.raises(ebf.ShapeError, match="truth"):
+        ebf.slam.SlamRun(**(bad | {"truth": small_run.truth.astype(int)}))
+    with pytest.raises(ebf.SubsetError):
+        small_run.controls_before(99)
+    with pytest.raises(ebf.EBFError):
+        small_run.truncated(0)
+
+
+def test_diagnostics_are_recorded(small_run):
+    res = ebf.slam.run_slam(small_run, 6, "conjunctive", np.random.default_rng(1))
+    n = small_run.n_scans
+    assert res.ess.shape == res.log_weight_spread.shape == res.survivors.shape == res.lineages.shape == (n,)
+    assert np.all((res.ess >= 1 - 1e-9) & (res.ess <= 6 + 1e-9)) and np.all(res.log_weight_spread >= 0)
+    assert np.all((res.survivors >= 1) & (res.survivors <= 6)) and res.survivors[-1] == 6   # last step: no resampling
+    # lineages: non-decreasing towards the present, K at the end
+    assert np.all(np.diff(res.lineages) >= 0) and res.lineages[-1] == 6
+
+
+def test_lineage_counts_follow_the_parents():
+    s = ebf.slam.EvidentialFastSLAM(G4, 4, "conjunctive", np.random.default_rng(0), start=(5.0, 5.0, 0.0))
+    s.history_parents = [np.arange(4), np.array([0, 0, 1, 1]), np.array([2, 3, 2, 2])]
+    s.history_poses = [s.poses.copy()] * 3
+    # today's particles descend from step-1 particles {2, 3}, which descend from step-0 particle {1}
+    assert ebf.slam.lineage_counts(s).tolist() == [1, 2, 4]
+
+
+def test_slam_repetition_is_identical_serial_threads_processes(small_run):
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+    runs = [(small_run, 4, rule, seed, 8) for rule in ("conjunctive", "yager") for seed in (1, 2)]
+    serial = [ebf.slam.slam_repetition(*r) for r in runs]
+    with ThreadPoolExecutor(2) as pool:
+        threads = ebf.run_repetitions(ebf.slam.slam_repetition, runs, pool)
+    with ProcessPoolExecutor(2) as pool:
+        procs = ebf.run_repetitions(ebf.slam.slam_repetition, runs, pool)
+    for a, b, c in zip(serial, threads, procs):
+        np.testing.assert_array_equal(a.estimates, b.estimates)
+        np.testing.assert_array_equal(a.estimates, c.estimates)
+        np.testing.assert_array_equal(a.map, c.map)
+    assert not np.array_equal(serial[0].estimates, serial[1].estimates)    # the seed matters
 
 
 def test_map_accuracy_counts_observed_cells():
