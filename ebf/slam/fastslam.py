@@ -40,18 +40,22 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from collections.abc import Iterable
+from typing import Any, NamedTuple
+
+from numpy.typing import ArrayLike
 
 import numpy as np
 
 from ..errors import EBFError, ShapeError
-from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, normalize_channels, bayesian_prior_map, combine_channels,
+from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, check_cells, normalize_channels, bayesian_prior_map, combine_channels,
                       pignistic_occupancy, vacuous_map)
 from .motion import MotionModel, sample_motion
 from ..samples import RESAMPLING_METHODS, effective_sample_size
 from ..samples import resample as resample_weights
 from .cones import candidate_widths, checked_mounts, cone_geometry, cone_rows, eight_sonar_mounts, sonar_cones
-from .sonar import SonarModel, border_discount, cause_plausibility, importance_weight_kernel, inverse_model_kernel
+from .sonar import (SonarModel, border_discount, cause_plausibility, importance_weight, importance_weight_kernel,
+                    inverse_model_kernel)
 from ..validation import as_finite_array, check_count, check_index, check_option, check_real, check_rng
 
 #: cones end this many σ_z behind their reading (see EvidentialFastSLAM._weigh_and_update)
@@ -229,7 +233,7 @@ class TiledMaps:
         Side of a tile in cells.
     """
 
-    def __init__(self, grid: GridSpec, n_maps: int, prior, tile: int = 8):
+    def __init__(self, grid: GridSpec, n_maps: int, prior: ArrayLike, tile: int = 8):
         if int(tile) < 1:
             raise EBFError(f"tile must be a positive number of cells, got {tile!r}")
         self.grid, self.K, self.tile = grid, int(n_maps), int(tile)
@@ -405,8 +409,8 @@ class EvidentialFastSLAM:
         speed setting only: the results do not depend on it).
     """
 
-    def __init__(self, grid: GridSpec, n_particles: int, rule: str, rng: np.random.Generator, start=(0.0, 0.0, 0.0),
-                 mounts=None, sonar: SonarModel = SonarModel(), motion: MotionModel = MotionModel(), dt: float = 0.015,
+    def __init__(self, grid: GridSpec, n_particles: int, rule: str, rng: np.random.Generator, start: ArrayLike = (0.0, 0.0, 0.0),
+                 mounts: ArrayLike | None = None, sonar: SonarModel = SonarModel(), motion: MotionModel = MotionModel(), dt: float = 0.015,
                  resampling: str = "multinomial", ess_threshold: float | None = None, tile: int = 8,
                  chunk_cells: int = 16384):
         check_option(rule, RULES, "rule")
@@ -687,28 +691,74 @@ class SlamResult:
     lineages: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
-def position_errors(true_poses, estimates) -> np.ndarray:
-    """Euclidean position errors ‖x_true − x̂‖ per time step (Fig. 4.10, 4.13)."""
-    t, e = np.asarray(true_poses), np.asarray(estimates)
-    return np.hypot(t[..., 0] - e[..., 0], t[..., 1] - e[..., 1])
+def position_errors(true_poses: ArrayLike, estimates: ArrayLike) -> np.ndarray:
+    """Euclidean position errors ‖x_true − x̂‖ per time step (Fig. 4.10, 4.13).
+
+    Parameters
+    ----------
+    true_poses, estimates : array_like (..., 2) or (..., 3)
+        Poses (x, y[, φ]); they broadcast against each other (e.g. (T, 1, 3) against (T, n, 3)).
+
+    Returns
+    -------
+    ndarray (...)
+
+    Raises
+    ------
+    ShapeError
+        NaN/inf poses, fewer than two coordinates, or shapes that do not broadcast.
+    """
+    t = as_finite_array(true_poses, "true_poses")
+    e = as_finite_array(estimates, "estimates")
+    if t.ndim < 1 or e.ndim < 1 or t.shape[-1] < 2 or e.shape[-1] < 2:
+        raise ShapeError(f"poses need (x, y) on their last axis, got shapes {t.shape} and {e.shape}")
+    try:
+        return np.hypot(t[..., 0] - e[..., 0], t[..., 1] - e[..., 1])
+    except ValueError:
+        raise ShapeError(f"true_poses {t.shape} and estimates {e.shape} do not broadcast") from None
 
 
-def map_accuracy(m, truth, rule: str = "conjunctive") -> dict:
+def map_accuracy(m: ArrayLike, truth: ArrayLike, rule: str = "conjunctive") -> dict:
     """Quality of a map against the ground-truth occupancy on the cells it has observed.
 
     Observed cells are those that differ from the prior (vacuous; P(o) = 0.5 for ``"bayesian"``).
-    A cell is predicted occupied when its pignistic occupancy exceeds 0.5. Returns the accuracy, the
-    balanced accuracy (mean of the rates on occupied and on free cells) and the number of observed cells.
+    A cell is predicted occupied when its pignistic occupancy exceeds 0.5.
+
+    Parameters
+    ----------
+    m : array_like (H, W, 4)
+        The map.
+    truth : array_like (H, W) of bool
+        Ground-truth occupancy.
+    rule : str
+        The map's rule (it decides what the prior looks like).
+
+    Returns
+    -------
+    dict
+        ``accuracy``, ``balanced_accuracy`` (mean of the rates on occupied and on free cells),
+        ``occupied_hit_rate``, ``free_hit_rate`` and ``observed_cells``.
+
+    Raises
+    ------
+    EBFError
+        Invalid masses (MassError), a truth of another shape or dtype (ShapeError), an unknown
+        rule (OptionError), or a map that has observed no occupied or no free cell (the rates are
+        then undefined).
     """
-    m = np.asarray(m, dtype=float)
-    truth = np.asarray(truth, dtype=bool)
+    check_option(rule, RULES, "rule")
+    m = check_cells(m, "map")
+    truth = np.asarray(truth)
+    if truth.dtype != bool or truth.shape != m.shape[:-1]:
+        raise ShapeError(f"truth must be a bool array of shape {m.shape[:-1]}, got {truth.dtype} {truth.shape}")
     p = pignistic_occupancy(m)
     observed = (np.abs(p - 0.5) > 1e-12) if rule == "bayesian" else (m[..., THETA] < 1 - 1e-12)
     pred = p > 0.5
     t, q = truth[observed], pred[observed]
-    tpr = float(np.mean(q[t])) if t.any() else float("nan")
-    tnr = float(np.mean(~q[~t])) if (~t).any() else float("nan")
-    return {"accuracy": float(np.mean(q == t)) if t.size else float("nan"), "balanced_accuracy": 0.5 * (tpr + tnr),
+    if not (t.any() and (~t).any()):
+        raise EBFError("the map has observed no occupied or no free cell of the truth; its hit rates are undefined")
+    tpr, tnr = float(np.mean(q[t])), float(np.mean(~q[~t]))
+    return {"accuracy": float(np.mean(q == t)), "balanced_accuracy": 0.5 * (tpr + tnr),
             "occupied_hit_rate": tpr, "free_hit_rate": tnr, "observed_cells": int(observed.sum())}
 
 
@@ -726,7 +776,7 @@ def _scan_count(run: SlamRun, n_scans) -> int:
 
 
 def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator, n_scans: int | None = None,
-             progress: bool = False, keep: dict | None = None, **options) -> SlamResult:
+             progress: bool = False, keep: dict | None = None, **options: Any) -> SlamResult:
     """Run evidential FastSLAM (Fig. 4.2) over a recorded run.
 
     The first scan is taken at the start pose (no prediction); the last step is not resampled, so
@@ -790,7 +840,7 @@ def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator
 
 
 def slam_repetition(run: SlamRun, n_particles: int, rule: str, seed: int, n_scans: int | None = None,
-                    **options) -> SlamResult:
+                    **options: Any) -> SlamResult:
     """One repetition of an experiment: :func:`run_slam` with ``np.random.default_rng(seed)``.
 
     A module-level function, so that :func:`ebf.run_repetitions` can send it to a process pool;
@@ -888,7 +938,7 @@ def map_from_known_poses(run: SlamRun, rule: str = "conjunctive", n_scans: int |
     return s.map(0)
 
 
-def scan_plausibility(m, poses, scan, grid: GridSpec, mounts, rule: str = "conjunctive",
+def scan_plausibility(m: ArrayLike, poses: ArrayLike, scan: ArrayLike, grid: GridSpec, mounts: ArrayLike, rule: str = "conjunctive",
                       sonar: SonarModel = SonarModel()) -> np.ndarray:
     """The importance weight pl(z_t) of one scan (Eq. 4.41–4.49) for each of ``poses``, against one fixed map.
 
@@ -921,21 +971,40 @@ def scan_plausibility(m, poses, scan, grid: GridSpec, mounts, rule: str = "conju
     if not isinstance(grid, GridSpec):
         raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
     m = as_finite_array(m, "map", shape=tuple(grid.shape) + (4,))
-    n = len(poses)
-    if n == 0:
-        return np.zeros(0)
-    s = EvidentialFastSLAM(grid, n, rule, np.random.default_rng(0), mounts=mounts, sonar=sonar)
-    s.load_maps(np.broadcast_to(m, (n,) + tuple(grid.shape) + (4,)))
-    s.poses[:] = poses
-    return s.correct(scan, resample=False)           # weights from the maps before their update
+    check_option(rule, RULES, "rule")
+    if not isinstance(sonar, SonarModel):
+        raise EBFError(f"sonar must be a SonarModel, got {type(sonar).__name__}")
+    mounts = checked_mounts(as_finite_array(mounts, "mounts", ndim=1), sonar)
+    z = as_finite_array(scan, "scan", shape=mounts.shape)
+    if np.any(z < 0):
+        raise ShapeError("sonar readings must be non-negative")
+    z = np.minimum(z, sonar.z_max)
+    out = np.empty(len(poses))
+    flat = m.reshape(-1, 4)
+    for a in range(0, len(poses), 64):                # the cones of 64 poses at a time, against the one map
+        c = sonar_cones(poses[a:a + 64], mounts, grid, sonar)
+        cells = flat[c.cells]                            # padding reads cell 0; the mask makes it vacuous
+        w = importance_weight(np.broadcast_to(z, c.cells.shape[:2]), cells, c.mu, sonar, c.valid)   # (4.42)–(4.49)
+        out[a:a + 64] = w.prod(axis=1)                   # (4.41)
+    return out
 
 
 class LocalizationProfile(NamedTuple):
-    """Log-weights of scans from shifted poses against a map built from the true poses.
+    """Log-weights of scans from shifted poses against a map built from the true poses (:func:`localization_profile`).
 
-    ``x``, ``y`` (n_scans, len(offsets)) and ``heading`` (n_scans, len(angles)) hold
-    log pl(z_t) (Eq. 4.41) from the true pose shifted by each offset along x, along y, and turned
-    by each angle; each row has its value at zero offset subtracted.
+    Attributes
+    ----------
+    offsets : ndarray (O,)
+        Position offsets in metres.
+    angles : ndarray (A,)
+        Heading offsets in radians.
+    x, y : ndarray (n_scans, O)
+        log pl(z_t) (Eq. 4.41) from the true pose shifted by each offset along x, along y, minus
+        its value at the true pose.
+    heading : ndarray (n_scans, A)
+        The same for the pose turned by each angle.
+    scans : ndarray (n_scans,)
+        Indices of the probed scans.
     """
 
     offsets: np.ndarray
@@ -955,7 +1024,8 @@ class LocalizationProfile(NamedTuple):
         return float(self.offsets[np.argmax(mx)]), float(self.offsets[np.argmax(my)]), float(self.angles[np.argmax(mh)])
 
 
-def localization_profile(run: SlamRun, i_map: int, probe, offsets=None, angles=None, rule: str = "conjunctive",
+def localization_profile(run: SlamRun, i_map: int, probe: Iterable[int], offsets: ArrayLike | None = None,
+                         angles: ArrayLike | None = None, rule: str = "conjunctive",
                          sonar: SonarModel | None = None) -> LocalizationProfile:
     """The localization diagnostic: how a scan's weight changes when the pose is shifted.
 
@@ -1019,11 +1089,34 @@ def localization_profile(run: SlamRun, i_map: int, probe, offsets=None, angles=N
     return LocalizationProfile(offsets, angles, out[0, :, :O], out[1, :, :O], out[2, :, :A], probe)
 
 
-def covered_cells(path, mounts, grid: GridSpec, sonar: SonarModel = SonarModel()) -> np.ndarray:
-    """Cells (H, W) that a sonar cone covered from some pose of ``path``: the only cells a map built
-    along that path can have changed (all others keep the prior, Eq. 4.23)."""
+def covered_cells(path: ArrayLike, mounts: ArrayLike, grid: GridSpec, sonar: SonarModel = SonarModel()) -> np.ndarray:
+    """Cells (H, W) that a sonar cone covered from some pose of ``path``.
+
+    The only cells a map built along that path can have changed (all others keep the prior, Eq. 4.23).
+
+    Parameters
+    ----------
+    path : array_like (T, 3)
+        Poses.
+    mounts : array_like (B,)
+        Sonar mount angles.
+    grid : GridSpec
+    sonar : SonarModel
+
+    Returns
+    -------
+    ndarray (H, W) of bool
+
+    Raises
+    ------
+    ShapeError
+        A path that is not a finite (T, 3) array, or NaN mounts.
+    """
+    if not isinstance(grid, GridSpec):
+        raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
+    path = as_finite_array(np.atleast_2d(np.asarray(path, dtype=float)), "path", shape=(None, 3))
+    mounts = as_finite_array(mounts, "mounts", ndim=1)
     seen = np.zeros(grid.n_cells, dtype=bool)
-    path = np.asarray(path, dtype=float)
     for a in range(0, len(path), 256):
         c = sonar_cones(path[a:a + 256], mounts, grid, sonar)
         seen[c.cells[c.valid]] = True

@@ -246,6 +246,11 @@ def test_mapping_with_known_poses_and_scan_plausibility(small_run):
     cells = np.where(c.valid[..., None], want[c.cells], ebf.slam.vacuous_map(1))
     ref = ebf.slam.importance_weight(np.broadcast_to(z, (3, 8)), cells, c.mu, sonar, c.valid).prod(axis=1)
     np.testing.assert_allclose(got, ref, rtol=1e-9)
+    # and the filter's own weights (tail-cut cones, grouped kernels, tiled maps) from the same map and poses
+    s = ebf.slam.EvidentialFastSLAM(small_run.grid, 3, "conjunctive", np.random.default_rng(0), mounts=small_run.mounts)
+    s.load_maps(np.broadcast_to(m, (3,) + m.shape))
+    s.poses[:] = poses
+    np.testing.assert_allclose(got, s.correct(small_run.scans[6], resample=False), rtol=1e-9)
 
 
 def test_bad_arguments():

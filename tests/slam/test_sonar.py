@@ -102,6 +102,28 @@ def test_inverse_model_against_the_gbt(seed):
         np.testing.assert_allclose(fast.sum(-1), 1, atol=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_arc_cause_prior_against_the_gbt(seed):
+    # the arc prior π_c / max(1, Σ l_c) is the thesis' construction with a smaller prior: oracle and kernel agree
+    rng = np.random.default_rng(seed)
+    arc = ebf.slam.SonarModel(sigma_z=0.5, eps_r=0.2, z_max=8.0, pi_c=0.4, cause_prior="arc")
+    mu = np.sort(rng.uniform(2.0, 3.0, 8))           # many cells at about the same distance: a wide arc
+    z = float(rng.uniform(2.2, 2.8))
+    fast = ebf.slam.inverse_model(np.array(z), mu, arc)
+    np.testing.assert_allclose(fast, ebf.slam.inverse_model_by_gbt(z, mu, arc), atol=1e-12)
+    thesis = ebf.slam.inverse_model(np.array(z), mu, MODEL)
+    n_z = ebf.slam.cause_plausibility(z, mu, arc.sigma_z).sum()
+    assert n_z > 1
+    # less occupancy on every cell of the arc, and the total occupancy on it stays near the thesis' one cell's worth
+    assert np.all(fast[:, ebf.slam.OCC] < thesis[:, ebf.slam.OCC])
+    assert fast[:, ebf.slam.OCC].sum() < 2 * thesis[:, ebf.slam.OCC].max()
+    # one cell only (a narrow cone): the two priors coincide
+    one = np.array([z])
+    np.testing.assert_allclose(ebf.slam.inverse_model(np.array(z), one, arc), ebf.slam.inverse_model(np.array(z), one, MODEL))
+    with pytest.raises(ebf.OptionError, match="cause_prior"):
+        ebf.slam.SonarModel(cause_prior="uniform")
+
+
 def test_inverse_model_padding_and_impossible_readings():
     mu = np.array([[1.0, 2.0, 3.0], [1.0, 2.0, 3.0]])
     valid = np.array([[True, True, False], [True, True, True]])
