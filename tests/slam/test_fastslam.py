@@ -383,3 +383,37 @@ def test_map_accuracy_counts_observed_cells():
     acc = ebf.slam.map_accuracy(m, truth)
     assert acc["observed_cells"] == 3 and acc["accuracy"] == pytest.approx(2 / 3)
     assert acc["occupied_hit_rate"] == 1 and acc["free_hit_rate"] == 0.5
+
+
+@pytest.fixture(scope="module")
+def world2_run():
+    return SW.simulate(2, seed=0)
+
+
+def test_localization_profile_peaks_at_the_true_pose(world2_run):
+    """The check that model and simulator agree (issue 10): against a map built from the true poses, the
+    scans' log-weights averaged over 20 scans peak within one cell (15 cm) and one degree of the truth —
+    with the arc cause prior. The thesis' prior, whose walls grow toward the robot, misses by more."""
+    offsets = np.round(np.arange(-0.3, 0.301, 0.05), 10)
+    angles = np.deg2rad(np.arange(-6, 6.01, 0.5))
+    probe = range(400, 440, 2)
+    arc = ebf.slam.localization_profile(world2_run, 400, probe, offsets, angles, sonar=ebf.slam.SonarModel(cause_prior="arc"))
+    px, py, ph = arc.peaks()
+    assert abs(px) <= 0.15 + 1e-9 and abs(py) <= 0.15 + 1e-9 and abs(ph) <= np.deg2rad(1.0) + 1e-9
+    assert arc.x.shape == (20, len(offsets)) and arc.heading.shape == (20, len(angles))
+    assert np.all(arc.x[:, offsets == 0] == 0)
+    # the mean profile drops by more than half a nat 30 cm away on either side: the scans do separate poses
+    mx, my, _ = arc.mean()
+    assert mx[[0, -1]].max() < -0.5 and my[[0, -1]].max() < -0.5
+    thesis = ebf.slam.localization_profile(world2_run, 400, probe, offsets, angles)
+    tx, ty, th = thesis.peaks()
+    assert max(abs(tx), abs(ty)) > 0.15 + 1e-9 or abs(th) > np.deg2rad(1.0) + 1e-9
+
+
+def test_localization_profile_rejects_bad_arguments(small_run):
+    with pytest.raises(ebf.EBFError, match="after the"):
+        ebf.slam.localization_profile(small_run, 5, [3])
+    with pytest.raises(ebf.SubsetError):
+        ebf.slam.localization_profile(small_run, 5, [99])
+    with pytest.raises(ebf.ShapeError, match="contain 0"):
+        ebf.slam.localization_profile(small_run, 5, [6], offsets=[0.1, 0.2])
