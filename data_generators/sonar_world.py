@@ -74,6 +74,13 @@ class World:
     start: np.ndarray
     grid: GridSpec
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.grid, GridSpec):
+            raise EBFError(f"World.grid must be a GridSpec, got {type(self.grid).__name__}")
+        object.__setattr__(self, "segments", as_finite_array(self.segments, "World.segments", shape=(None, 4)))
+        object.__setattr__(self, "waypoints", as_finite_array(self.waypoints, "World.waypoints", shape=(None, 2)))
+        object.__setattr__(self, "start", as_finite_array(self.start, "World.start", shape=(3,)))
+
 
 def _box(x0, y0, x1, y1):
     return [(x0, y0, x1, y0), (x1, y0, x1, y1), (x1, y1, x0, y1), (x0, y1, x0, y0)]
@@ -91,7 +98,23 @@ def _wall_with_doors(x0, y0, x1, y1, doors, width):
 
 
 def world1(resolution: float = 0.15) -> World:
-    """The loop world of experiment 1 (our design, see the module docstring)."""
+    """The loop world of experiment 1 (our design, see the module docstring).
+
+    Parameters
+    ----------
+    resolution : float
+        Cell size in metres (≥ 0.01).
+
+    Returns
+    -------
+    World
+
+    Raises
+    ------
+    EBFError
+        A resolution that is not a number ≥ 0.01.
+    """
+    resolution = check_real(resolution, "resolution", low=0.01)
     ox, oy, W, H, c = 2.0, 2.0, 24.0, 16.0, 2.6
     segs = _box(ox, oy, ox + W, oy + H) + _box(ox + c, oy + c, ox + W - c, oy + H - c)
     # boxes jutting from the outer wall and pillars on the inner wall give the corridor landmarks
@@ -121,7 +144,23 @@ def world1(resolution: float = 0.15) -> World:
 
 
 def world2(resolution: float = 0.15) -> World:
-    """The hallway-and-eight-rooms building of experiment 2 (Fig. 4.11), 30 m × 19 m."""
+    """The hallway-and-eight-rooms building of experiment 2 (Fig. 4.11), 30 m × 19 m.
+
+    Parameters
+    ----------
+    resolution : float
+        Cell size in metres (≥ 0.01).
+
+    Returns
+    -------
+    World
+
+    Raises
+    ------
+    EBFError
+        A resolution that is not a number ≥ 0.01.
+    """
+    resolution = check_real(resolution, "resolution", low=0.01)
     ox, oy = 5.0, 5.5                     # building placed inside the 40 m × 30 m grid
     W, H, y_lo, y_hi, door = 30.0, 19.0, 8.0, 11.0, 1.2
     rw = W / 4
@@ -153,7 +192,27 @@ def world2(resolution: float = 0.15) -> World:
 
 
 def make_world(number: int, resolution: float = 0.15) -> World:
-    """World 1 or 2."""
+    """World 1 or 2.
+
+    Parameters
+    ----------
+    number : int
+        1 or 2.
+    resolution : float
+        Cell size in metres (> 0).
+
+    Returns
+    -------
+    World
+
+    Raises
+    ------
+    EBFError
+        Another number, or a resolution that is not a positive number.
+    """
+    resolution = check_real(resolution, "resolution", low=0.01)
+    if isinstance(number, bool):
+        raise EBFError(f"there are worlds 1 and 2, not {number!r}")
     if number == 1:
         return world1(resolution)
     if number == 2:
@@ -162,8 +221,28 @@ def make_world(number: int, resolution: float = 0.15) -> World:
 
 
 def rasterize(world: World, grid: GridSpec | None = None) -> np.ndarray:
-    """The ground-truth occupancy grid (H, W) of bools: every cell a wall segment passes through."""
-    grid = grid or world.grid
+    """The ground-truth occupancy grid (H, W) of bools: every cell a wall segment passes through.
+
+    Parameters
+    ----------
+    world : World
+    grid : GridSpec, optional
+        Default: the world's own grid.
+
+    Returns
+    -------
+    ndarray (H, W) of bool
+
+    Raises
+    ------
+    EBFError
+        If ``world`` is not a World or ``grid`` not a GridSpec.
+    """
+    if not isinstance(world, World):
+        raise EBFError(f"world must be a World, got {type(world).__name__}")
+    grid = world.grid if grid is None else grid
+    if not isinstance(grid, GridSpec):
+        raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
     pts = []
     for x1, y1, x2, y2 in world.segments:
         n = max(2, int(np.ceil(np.hypot(x2 - x1, y2 - y1) / (grid.resolution / 4))) + 1)
@@ -373,7 +452,11 @@ def load_run(path) -> SlamRun:
     EBFError
         If the file's arrays do not form a valid run.
     """
-    f = np.load(path)
+    try:
+        f = np.load(path)
+        f["controls"]
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise EBFError(f"{path!r} is not a run saved by SlamRun.save: {err}") from None
     grid = GridSpec(tuple(int(v) for v in f["grid_shape"]), float(f["resolution"]), tuple(float(v) for v in f["origin"]))
     return SlamRun(f["controls"], float(f["dt"]), f["poses"], f["scan_steps"], f["scans"], f["mounts"], f["truth"],
                    grid, f["segments"], float(f["z_max"]), {"saved_info": str(f["info"])})

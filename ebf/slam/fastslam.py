@@ -234,9 +234,13 @@ class TiledMaps:
     """
 
     def __init__(self, grid: GridSpec, n_maps: int, prior: ArrayLike, tile: int = 8):
-        if int(tile) < 1:
-            raise EBFError(f"tile must be a positive number of cells, got {tile!r}")
-        self.grid, self.K, self.tile = grid, int(n_maps), int(tile)
+        if not isinstance(grid, GridSpec):
+            raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
+        tile = check_count(tile, "tile", 1)
+        prior = check_cells(np.asarray(prior, dtype=float).reshape(-1) if np.ndim(prior) == 1 else prior, "prior")
+        if prior.shape != (4,):
+            raise ShapeError(f"prior must be one cell (4,), got shape {prior.shape}")
+        self.grid, self.K, self.tile = grid, check_count(n_maps, "n_maps", 1), tile
         H, W = grid.shape
         T = self.tile
         self.tiles_shape = (-(-H // T), -(-W // T))
@@ -689,6 +693,13 @@ class SlamResult:
     ess: np.ndarray = field(default_factory=lambda: np.zeros(0))
     survivors: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
     lineages: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+
+    def __post_init__(self) -> None:
+        check_option(self.rule, RULES, "SlamResult.rule")
+        errors = as_finite_array(self.errors, "SlamResult.errors", ndim=1)
+        as_finite_array(self.estimates, "SlamResult.estimates", shape=(len(errors), 3))
+        as_finite_array(self.path, "SlamResult.path", ndim=2)
+        check_cells(self.map, "SlamResult.map")
 
 
 def position_errors(true_poses: ArrayLike, estimates: ArrayLike) -> np.ndarray:

@@ -52,6 +52,8 @@ from ..validation import as_finite_array, check_real
 #: means "no echo".
 Z_MAX = 5.0
 
+_TINY = 1e-300      # plausibilities this small count as 0 (their reciprocal would overflow)
+
 #: the cause priors of :class:`SonarModel` (``cause_prior``)
 CAUSE_PRIORS = ("thesis", "arc")
 
@@ -593,13 +595,27 @@ def inverse_model_kernel(z: ArrayLike, l: ArrayLike, model: SonarModel,
     suffix[..., -1] = 1.0
     suffix *= not_virt
     L = incl[..., -1:] * not_virt                                       # Π over all of Θ_C
-    defined = L < 1
+    one_minus_L = 1 - L
+    # 1 − Π(1 − l_c) loses its digits by cancellation when every l_c is tiny (a reading far from
+    # every cell): there it is −expm1(Σ log1p(−l_c)), computed for those cones only
+    close = one_minus_L[..., 0] < 1e-2
+    if close.any():
+        with np.errstate(divide="ignore"):
+            log_om = np.log1p(-l[close])
+            one_minus_L[close, 0] = -np.expm1(log_om.sum(axis=-1))
+            # 1 − Π_{c>i}(1 − l_c) likewise (used for bel(C_i) below); not_virt is 1 on these cones
+            tail = np.zeros_like(log_om)
+            tail[..., :-1] = np.cumsum(log_om[..., :0:-1], axis=-1)[..., ::-1]
+            accurate_tail = -np.expm1(tail)
+    defined = one_minus_L > _TINY        # below: no cause explains the reading (1/(1 − L) would overflow)
     with np.errstate(divide="ignore"):
-        eta = np.where(defined, 1.0 / np.where(defined, 1 - L, 1.0), 0.0)   # (4.59); 0 marks "undefined"
+        eta = np.where(defined, 1.0 / np.where(defined, one_minus_L, 1.0), 0.0)   # (4.59); 0 marks "undefined"
     pl_c = eta * l                                                      # pl(C = {i}) (Fig. 4.6 line 12)
     m_c = pl_c * suffix                                                 # (4.57): η l_i Π_{c<i} Π_{c>i}
     m_c[..., 1:] *= incl[..., :-1]
     np.subtract(1.0, suffix, out=suffix)
+    if close.any():
+        suffix[close] = accurate_tail
     bel_c = incl
     bel_c *= suffix
     bel_c *= eta                                                        # (4.58) = η (L_i − L)
@@ -661,6 +677,10 @@ def inverse_model_by_gbt(z: float, mu: ArrayLike, model: SonarModel) -> np.ndarr
     lik = list(cause_plausibility(z, mu, model.sigma_z)) + [float(max_range_plausibility(z, model.z_max))]
     from ..generalized_bayes import gbt
     from ..rules import dempster
+    if max(lik) <= _TINY:     # no cause can explain the reading: the GBT is undefined, the cells stay vacuous
+        out = np.zeros((n, 4))
+        out[:, THETA] = 1.0
+        return out
     m_z = gbt(theta_c, lik)
     pi = model.pi_c / max(1.0, float(sum(lik[:-1]))) if model.cause_prior == "arc" else model.pi_c
     out = np.zeros((n, 4))

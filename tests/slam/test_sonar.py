@@ -192,3 +192,24 @@ def test_sonar_cones_against_a_direct_scan_of_the_grid(shape, res, z_max):
     _direct_scan_check(grid, model, poses, mounts, short, max_range=cut)
     with pytest.raises(ebf.EBFError, match="overlap"):
         ebf.slam.sonar_cones(poses, [0.0, 0.3], grid, model)
+
+
+def test_inverse_model_is_accurate_when_every_cause_is_unlikely():
+    # regressions found by the fuzz suite: 1 − Π(1 − l_c) lost its digits by cancellation when every l_c was
+    # tiny (m(Θ) fell below ε_r, pl(C = {i}) above 1); subnormal l_c gave NaN; the oracle raised
+    m = ebf.slam.SonarModel(sigma_z=0.08872421094318368, eps_r=0.0940772518713851, z_max=8.0, pi_c=0.3000090726268005)
+    mu = np.array([4.24997219, 5.98575532])
+    fast = ebf.slam.inverse_model(np.array(3.528968239456317), mu, m)
+    assert np.all(fast[:, ebf.slam.THETA] >= m.eps_r - 1e-12)
+    np.testing.assert_allclose(fast, ebf.slam.inverse_model_by_gbt(3.528968239456317, mu, m), atol=1e-9)
+    arc = ebf.slam.SonarModel(sigma_z=0.3103459691830323, eps_r=0.0035459143015831307, z_max=8.0, pi_c=0.6479184451578237,
+                              cause_prior="arc")
+    mu = np.array([6.42867961, 6.47349787, 6.58637451])
+    np.testing.assert_allclose(ebf.slam.inverse_model(np.array(3.775277754870322), mu, arc),
+                               ebf.slam.inverse_model_by_gbt(3.775277754870322, mu, arc), atol=1e-9)
+    far = ebf.slam.SonarModel(sigma_z=0.13465541302433118, eps_r=0.0, z_max=8.0, pi_c=0.34)
+    mu = np.array([5.09090877, 5.82380574, 7.15788295])
+    out = ebf.slam.inverse_model(np.array(0.0), mu, far)
+    assert not np.isnan(out).any()
+    np.testing.assert_array_equal(out, ebf.slam.inverse_model_by_gbt(0.0, mu, far))
+    np.testing.assert_array_equal(out[:, ebf.slam.THETA], 1.0)
