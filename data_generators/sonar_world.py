@@ -48,7 +48,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ebf.errors import EBFError
+from ebf.errors import EBFError, ShapeError
 from ebf.slam.cones import eight_sonar_mounts
 from ebf.slam.fastslam import SlamRun
 from ebf.slam.gridmap import GridSpec
@@ -416,13 +416,15 @@ def simulate_scans(poses, world: World, rng: np.random.Generator, mounts=None, h
         Invalid poses, counts or parameters.
     """
     check_rng(rng)
-    poses = as_finite_array(np.atleast_2d(np.asarray(poses, dtype=float)), "poses", shape=(None, 3))
+    poses = as_finite_array(np.atleast_2d(np.asarray(poses)), "poses", shape=(None, 3))
     mounts = eight_sonar_mounts() if mounts is None else as_finite_array(mounts, "mounts", ndim=1)
     rays = check_count(rays, "rays", 1)
     half_angle = check_real(half_angle, "half_angle", low=0.0, high=np.pi, high_open=True)
-    noise = check_real(noise, "noise", low=0.0)
     p_random = check_real(p_random, "p_random", low=0.0, high=1.0)
-    z_max = check_real(z_max, "z_max", low=0.0, low_open=True)
+    z_max = check_real(z_max, "z_max", low=0.0, low_open=True, high=1e6)
+    noise = check_real(noise, "noise", low=0.0, high=z_max)
+    if np.abs(poses[:, :2]).max(initial=0.0) > 1e6:
+        raise ShapeError("poses must lie within 1000 km of the origin (the worlds are metres across)")
     offsets = -half_angle + 2 * half_angle * np.arange(rays) / rays if rays > 1 else np.zeros(1)
     angles = poses[:, 2, None, None] + mounts[None, :, None] + offsets[None, None, :]      # (N, B, R)
     N, B, R = angles.shape

@@ -237,7 +237,7 @@ class TiledMaps:
         if not isinstance(grid, GridSpec):
             raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
         tile = check_count(tile, "tile", 1)
-        prior = check_cells(np.asarray(prior, dtype=float).reshape(-1) if np.ndim(prior) == 1 else prior, "prior")
+        prior = check_cells(as_finite_array(prior, "prior"), "prior")
         if prior.shape != (4,):
             raise ShapeError(f"prior must be one cell (4,), got shape {prior.shape}")
         self.grid, self.K, self.tile = grid, check_count(n_maps, "n_maps", 1), tile
@@ -467,6 +467,8 @@ class EvidentialFastSLAM:
         t0 = time.perf_counter()
         for u in controls:
             self.poses = sample_motion(self.poses, u, self.dt, self.motion, self.rng)
+        if not np.isfinite(self.poses).all():
+            raise ShapeError("the controls drove the poses out of the floating-point range; check their units")
         self.timings["predict"] += time.perf_counter() - t0
 
     def correct(self, scan, resample: bool = True) -> np.ndarray:
@@ -699,7 +701,7 @@ class SlamResult:
         errors = as_finite_array(self.errors, "SlamResult.errors", ndim=1)
         as_finite_array(self.estimates, "SlamResult.estimates", shape=(len(errors), 3))
         as_finite_array(self.path, "SlamResult.path", ndim=2)
-        check_cells(self.map, "SlamResult.map")
+        check_cells(as_finite_array(self.map, "SlamResult.map"), "SlamResult.map")
 
 
 def position_errors(true_poses: ArrayLike, estimates: ArrayLike) -> np.ndarray:
@@ -758,7 +760,7 @@ def map_accuracy(m: ArrayLike, truth: ArrayLike, rule: str = "conjunctive") -> d
         then undefined).
     """
     check_option(rule, RULES, "rule")
-    m = check_cells(m, "map")
+    m = check_cells(as_finite_array(m, "map"), "map")
     truth = np.asarray(truth)
     if truth.dtype != bool or truth.shape != m.shape[:-1]:
         raise ShapeError(f"truth must be a bool array of shape {m.shape[:-1]}, got {truth.dtype} {truth.shape}")
@@ -978,7 +980,7 @@ def scan_plausibility(m: ArrayLike, poses: ArrayLike, scan: ArrayLike, grid: Gri
     ShapeError
         If the map does not have the grid's shape or ``poses`` is not a finite (n, 3) array.
     """
-    poses = as_finite_array(np.atleast_2d(np.asarray(poses, dtype=float)), "poses", shape=(None, 3))
+    poses = as_finite_array(np.atleast_2d(np.asarray(poses)), "poses", shape=(None, 3))
     if not isinstance(grid, GridSpec):
         raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
     m = as_finite_array(m, "map", shape=tuple(grid.shape) + (4,))
@@ -1125,7 +1127,7 @@ def covered_cells(path: ArrayLike, mounts: ArrayLike, grid: GridSpec, sonar: Son
     """
     if not isinstance(grid, GridSpec):
         raise EBFError(f"grid must be a GridSpec, got {type(grid).__name__}")
-    path = as_finite_array(np.atleast_2d(np.asarray(path, dtype=float)), "path", shape=(None, 3))
+    path = as_finite_array(np.atleast_2d(np.asarray(path)), "path", shape=(None, 3))
     mounts = as_finite_array(mounts, "mounts", ndim=1)
     seen = np.zeros(grid.n_cells, dtype=bool)
     for a in range(0, len(path), 256):

@@ -250,13 +250,15 @@ def causes(subsets: Sequence[int]) -> list[int]:
     EBFError
         A value that is not 1, 2 or 3.
     """
-    out = []
-    for i, s in enumerate(subsets):
+    subsets = list(subsets)
+    for i, s in enumerate(subsets):       # every value is checked, also those behind the first {o}
         if isinstance(s, (bool, np.bool_)) or not isinstance(s, (int, np.integer)):
             raise EBFError(f"cell {i}: a map value must be the integer 1, 2 or 3, got {s!r}")
-        s = int(s)
-        if s not in (1, 2, 3):
+        if int(s) not in (1, 2, 3):
             raise EBFError(f"cell {i}: a map value must be a non-empty subset of Θ_Y (1, 2 or 3), got {s}")
+    out = []
+    for i, s in enumerate(subsets):
+        s = int(s)
         if s & 1:
             out.append(i)
             if s == 1:
@@ -336,7 +338,7 @@ def importance_weight(z: ArrayLike, cells: ArrayLike, mu: ArrayLike, model: Sona
         Invalid masses (MassError), readings, distances, or shapes that do not fit (ShapeError).
     """
     model = _model(model)
-    cells = check_cells(cells)
+    cells = check_cells(as_finite_array(cells, "cells"))
     if cells.ndim < 2:
         raise ShapeError(f"cells must have shape (..., M', 4), got {cells.shape}")
     cells = normalized_cells(cells)
@@ -454,7 +456,7 @@ def _scalar_error():
 
 
 def _cone(cells, mu) -> tuple[np.ndarray, np.ndarray]:
-    cells = check_cells(cells)
+    cells = check_cells(as_finite_array(cells, "cells"))
     mu = _distances(mu)
     if cells.ndim != 2 or mu.ndim != 1 or len(mu) != len(cells):
         raise ShapeError(f"one cone: cells (M', 4) and mu (M',), got {cells.shape} and {mu.shape}")
@@ -740,7 +742,7 @@ def discount_cells(cells: ArrayLike, rate: ArrayLike) -> np.ndarray:
         Invalid masses (MassError), rates outside [0, 1] or NaN (LikelihoodError), or shapes that
         do not broadcast (ShapeError).
     """
-    cells = check_cells(cells)
+    cells = check_cells(as_finite_array(cells, "cells"))
     rate = _unit(rate, "discount rates")
     _broadcast("discount_cells", cells[..., 0], rate)
     rate = rate[..., None]
