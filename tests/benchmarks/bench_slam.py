@@ -1,9 +1,10 @@
-"""Chapter 4 benchmarks (issue §6): one evidential FastSLAM step and a whole experiment-2 run.
+"""Chapter 4 benchmarks (issues 5 and 10): one evidential FastSLAM step, a whole experiment-2 run, the chapter.
 
 ``run(quick)`` returns rows for tests/benchmarks/run.py. Targets: one step (prediction, weights, map
 update, resampling) with K = 100 particles, the thesis' 267 × 200 map of 15 cm cells and 8 sonars
-in ≤ 60 ms; a full experiment-2 run (world 2, 2509 scans, 100 particles) in ≤ 10 minutes per rule;
-peak memory stated.
+in ≤ 20 ms (issue 10); a full experiment-2 run (world 2, about 2500 scans, 100 particles) in ≤ 10
+minutes per rule; peak memory stated. With ``EBF_BENCH_CHAPTER=1`` it also executes the whole
+Chapter 4 notebook with ``EBF_FULL=1`` (target ≤ 20 minutes, issue 10) and its quick run (< 1 min).
 
 The machine is shared, so a step is timed many times and the row reports the best (the cost of
 the step when it gets the CPU) with the median and the load average in the note. A full run is
@@ -23,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+import ebf
+
 GROUP = "Chapter 4: SLAM"
 ROOT = Path(__file__).resolve().parents[2]
 K = 100
@@ -32,6 +35,7 @@ RULES = ["conjunctive", "dempster", "yager", "cautious", "bayesian"]
 _FULL_RUN = """
 import hashlib, json, resource, sys, time
 import numpy as np
+import ebf
 from data_generators import sonar_world as SW
 
 rule = sys.argv[1]
@@ -97,7 +101,7 @@ def run(quick: bool = False) -> list[dict]:
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         rows.append(_row("SLAM step (predict, weights, update, resample)", f"K={K}, 267x200, 8 sonars, {rule}",
-                         best, "<= 60 ms", best <= 60,
+                         best, "<= 20 ms", best <= 20,
                          f"best of {n_steps} steps (scans {n_warm}-{n_warm + n_steps - 1}) after {n_warm} warm-up "
                          f"steps; median {med:.1f} ms; load average {load0:.1f}-{load1:.1f} on 2 cores; "
                          f"temporaries of one step {peak / 2**20:.0f} MiB (tracemalloc peak); "
@@ -128,7 +132,33 @@ def run(quick: bool = False) -> list[dict]:
         rows.append(_row("experiment-2 run (estimated)", f"K={K}, {n_scans} scans, {rule}", est_s * 1000,
                          "<= 10 min", est_s <= 600,
                          f"ESTIMATE: median step x {n_scans} scans (quick mode; the full mode runs every rule)"))
+    if os.environ.get("EBF_BENCH_CHAPTER") == "1":
+        for full in (False, True):
+            secs = _chapter_seconds(full)
+            limit = 1200 if full else 60
+            rows.append(_row("Chapter 4 notebook", "EBF_FULL=1" if full else "quick run", 1000 * secs,
+                             f"<= {limit // 60} min", secs <= limit,
+                             f"jupytext -> nbconvert --execute, wall time; load average {_load():.1f} at the end"))
     return rows
+
+
+def _chapter_seconds(full: bool) -> float:
+    """Wall time of executing book/04_evidential_slam.md as a notebook (quick or EBF_FULL=1)."""
+    import tempfile
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    env["EBF_FULL"] = "1" if full else "0"
+    bindir = Path(sys.executable).parent
+    with tempfile.TemporaryDirectory() as tmp:
+        nb = Path(tmp) / "ch4.ipynb"
+        subprocess.run([str(bindir / "jupytext"), "--to", "ipynb", "-o", str(nb), str(ROOT / "book" / "04_evidential_slam.md")],
+                       check=True, capture_output=True)
+        t0 = time.perf_counter()
+        out = subprocess.run([str(bindir / "jupyter-nbconvert"), "--to", "notebook", "--execute", "--inplace",
+                              "--ExecutePreprocessor.timeout=-1", str(nb)], cwd=ROOT / "book", env=env,
+                             capture_output=True, text=True)
+        if out.returncode != 0:
+            raise RuntimeError(f"chapter 4 failed (EBF_FULL={env['EBF_FULL']}):\n{out.stderr[-3000:]}")
+        return time.perf_counter() - t0
 
 
 if __name__ == "__main__":
