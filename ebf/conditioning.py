@@ -1,35 +1,109 @@
-"""Conditioning (thesis Sect. 2.4, Eq. 2.54–2.57).
+"""Conditioning (thesis Sect. 2.4, Eq. 2.54–2.58).
 
 Learning that A ⊆ Θ is true is the categorical evidence m_A(A) = 1; conditioning m on A
 combines it with m (Eq. 2.54) — Dempster's rule for the normalized conditional m[A], the
 conjunctive rule for the unnormalized one. Each focal set B of m is cut down to B ∩ A.
+Writing the evidence in the brackets, m[e₁, e₂] = m[e₁] ⊗ m[e₂] (Eq. 2.58): conditioning on A
+and then on B is conditioning on A ∩ B, and a GBT posterior (:func:`ebf.gbt_posterior`) is the
+same notation for an observation combined with a prior.
+
+:func:`require_mass_function` is the argument check the Chapter 2 modules of this package use for
+every mass-function parameter.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from .errors import TotalConflictError
+from .errors import MassError, OptionError, TotalConflictError
 from .frame import SubsetLike
 from .mass import MassFunction
 from .rules import conjunctive_by_masses, dempster_by_masses
 
-__all__ = ["condition", "condition_by_combination", "conditional_plausibility"]
+__all__ = ["condition", "condition_by_combination", "conditional_plausibility", "require_mass_function"]
+
+
+def require_mass_function(m: Any, name: str = "m") -> MassFunction:
+    """Return ``m`` if it is a :class:`~ebf.MassFunction`, else raise :class:`~ebf.MassError`.
+
+    Parameters
+    ----------
+    m : object
+        The argument to check.
+    name : str
+        The parameter's name, for the message.
+
+    Returns
+    -------
+    MassFunction
+        ``m`` itself.
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a MassFunction (e.g. a dict of masses, or None).
+
+    Examples
+    --------
+    >>> require_mass_function(MassFunction("ab", {"a": 1}))["a"]
+    Fraction(1, 1)
+    """
+    if not isinstance(m, MassFunction):
+        raise MassError(f"{name} must be an ebf.MassFunction, got {type(m).__name__}; "
+                        f"build one with ebf.MassFunction(frame, {{subset: mass, ...}})")
+    return m
+
+
+def _check_flag(value: Any, name: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise OptionError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
 
 
 def condition(m: MassFunction, subset: SubsetLike, normalize: bool = True) -> MassFunction:
     """Dempster's rule of conditioning m[A] (Eq. 2.54–2.56).
 
-    m[A](B) = η Σ_{C ⊆ Ā} m(B ∪ C) for ∅ ≠ B ⊆ A, with η = 1 / pl(A) (Eq. 2.55–2.56):
-    every focal set is intersected with A (vectorised) and the mass that falls on ∅ is
-    renormalized away. With ``normalize=False`` the result is the unnormalized m ⊙ m_A,
-    which keeps bel(Ā)-type mass on ∅ (footnote 4 of the thesis).
+    m[A](B) = η Σ_{C ⊆ Ā} m(B ∪ C) for ∅ ≠ B ⊆ A, with η = 1 / pl(A) (Eq. 2.55–2.56): every
+    focal set is intersected with A (vectorised) and the mass that falls on ∅ is renormalized
+    away. Conditioning twice, on A and then on B, equals conditioning on A ∩ B (Eq. 2.58 with
+    two pieces of categorical evidence).
+
+    Parameters
+    ----------
+    m : MassFunction
+        The belief to condition (exact masses give an exact result).
+    subset : subset-like
+        A, the set known to contain the truth (mask, labels, ...).
+    normalize : bool, default True
+        False gives the unnormalized m ⊙ m_A, which keeps the mass bel(Ā)-type mass on ∅
+        (footnote 4 of the thesis).
+
+    Returns
+    -------
+    MassFunction
+        m[A] on the frame of ``m``.
 
     Raises
     ------
+    MassError
+        If ``m`` is not a MassFunction.
+    OptionError
+        If ``normalize`` is not a bool.
+    SubsetError
+        If ``subset`` is not a subset of the frame.
     TotalConflictError
         If ``normalize`` and pl(A) = 0 (A is impossible under m).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as Fr
+    >>> condition(MassFunction("abc", {"ab": Fr(1, 2), "c": Fr(1, 2)}), "a")["a"]
+    Fraction(1, 1)
     """
+    require_mass_function(m)
+    normalize = _check_flag(normalize, "normalize")
     mask = m.frame.mask(subset)
     masks = m.masks & np.int64(mask) if m.masks.dtype != object else np.array([int(x) & mask for x in m.masks], dtype=object)
     out = MassFunction._from_arrays(m.frame, masks, m.masses.copy(), m.exact)
@@ -45,15 +119,68 @@ def condition(m: MassFunction, subset: SubsetLike, normalize: bool = True) -> Ma
 
 
 def condition_by_combination(m: MassFunction, subset: SubsetLike, normalize: bool = True) -> MassFunction:
-    """m[A] = m ⊕ m_A with m_A(A) = 1 (Eq. 2.54), literally; the oracle for :func:`condition`."""
+    """m[A] = m ⊕ m_A with m_A(A) = 1 (Eq. 2.54), literally; the oracle for :func:`condition`.
+
+    Parameters
+    ----------
+    m : MassFunction
+        The belief to condition.
+    subset : subset-like
+        A, the set known to contain the truth.
+    normalize : bool, default True
+        Dempster's rule (True) or the conjunctive rule (False).
+
+    Returns
+    -------
+    MassFunction
+        m ⊕ m_A (or m ⊙ m_A), equal to ``condition(m, subset, normalize)``.
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a MassFunction.
+    OptionError
+        If ``normalize`` is not a bool.
+    SubsetError
+        If ``subset`` is not a subset of the frame.
+    TotalConflictError
+        If ``normalize`` and pl(A) = 0.
+    """
+    require_mass_function(m)
+    normalize = _check_flag(normalize, "normalize")
     mask = m.frame.mask(subset)
     one = 1 if m.exact else 1.0
     mA = MassFunction(m.frame, {mask: one})
     return dempster_by_masses(m, mA) if normalize else conjunctive_by_masses(m, mA)
 
 
-def conditional_plausibility(m: MassFunction, given: SubsetLike, subset: SubsetLike):
-    """pl[A](B) = pl(A ∩ B) / pl(A) (Eq. 2.57), from m's plausibility alone."""
+def conditional_plausibility(m: MassFunction, given: SubsetLike, subset: SubsetLike) -> Any:
+    """pl[A](B) = pl(A ∩ B) / pl(A) (Eq. 2.57), from m's plausibility alone.
+
+    Parameters
+    ----------
+    m : MassFunction
+        The belief before conditioning.
+    given : subset-like
+        A, the conditioning set.
+    subset : subset-like
+        B, the set whose conditional plausibility is wanted.
+
+    Returns
+    -------
+    Fraction or float
+        pl[A](B) (a Fraction for an exact ``m``).
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a MassFunction.
+    SubsetError
+        If ``given`` or ``subset`` is not a subset of the frame.
+    TotalConflictError
+        If pl(A) = 0.
+    """
+    require_mass_function(m)
     a, b = m.frame.mask(given), m.frame.mask(subset)
     pa = m.pl(a)
     if pa == 0:

@@ -18,13 +18,17 @@ individual GBT beliefs by Dempster's rule (2.78). A prior is combined by Dempste
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import math
+import numbers
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from numbers import Rational
+from typing import Any, Union
 
 import numpy as np
 
-from .errors import LikelihoodError, TotalConflictError
+from .conditioning import require_mass_function
+from .errors import AccuracyError, LikelihoodError, OptionError, ShapeError, TotalConflictError
 from .frame import Frame, masks_to_bool, mask_dtype
 from .mass import ZERO_TOL, MassFunction, as_frame
 from .rules import dempster
@@ -32,15 +36,59 @@ from . import transforms as T
 
 __all__ = ["GBT", "gbt", "gbt_posterior", "gbt_posterior_by_dempster", "likelihood_vector"]
 
+#: what a likelihood argument may be: a mapping label -> l(x), or a frame-order sequence/array
+Likelihoods = Union[Mapping[Any, Any], Sequence[Any], np.ndarray]
 
-def likelihood_vector(frame: Frame, likelihoods) -> np.ndarray:
+
+def _likelihood_value(v: Any) -> Any:
+    """One likelihood as given: an int/Fraction (exact) or a real float; anything else is refused."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.integer, np.floating)):
+        raise LikelihoodError(f"likelihoods must be real numbers in [0, 1], got {v!r} ({type(v).__name__})")
+    return v
+
+
+def likelihood_vector(frame: Frame, likelihoods: Likelihoods) -> np.ndarray:
     """Validate ``likelihoods`` (mapping label -> l(x), or a sequence in frame order) as a vector.
 
-    Exact (object array of Fractions) if every value is an int or Fraction, else float64.
+    Exactness rule: the vector is exact (an object array of Fractions) only if **every** value is an
+    int or a Fraction; one float (or numpy float) among them makes the whole vector float64, so a
+    mix of float and Fraction likelihoods gives a float result downstream, never a result flagged
+    exact that holds floats.
+
+    Parameters
+    ----------
+    frame : Frame
+        Θ_X, whose elements the likelihoods are indexed by.
+    likelihoods : mapping or sequence
+        l(x) = pl[x](y) ∈ [0, 1] for every x: a mapping label -> value covering the frame, or a
+        one-dimensional sequence/array of ``frame.n`` values in frame order.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n,): object Fractions (all values exact) or float64.
+
+    Raises
+    ------
+    LikelihoodError
+        Missing or unknown labels, the wrong number or shape of values, values that are not real
+        numbers (strings, bools, complex, None), NaN, or values outside [0, 1].
+
+    Examples
+    --------
+    >>> from fractions import Fraction as Fr
+    >>> likelihood_vector(Frame("ab"), {"a": Fr(1, 2), "b": 1})
+    array([Fraction(1, 2), Fraction(1, 1)], dtype=object)
+    >>> likelihood_vector(Frame("ab"), [Fr(1, 2), 0.25])
+    array([0.5 , 0.25])
     """
+    frame = as_frame(frame)
     if isinstance(likelihoods, Mapping):
+        try:
+            extra = [k for k in likelihoods if k not in frame]
+        except TypeError:
+            raise LikelihoodError("the likelihood mapping has unhashable keys; key it by the frame's labels") from None
         missing = [x for x in frame if x not in likelihoods]
-        extra = [k for k in likelihoods if k not in frame]
         if extra:
             raise LikelihoodError(f"likelihood given for {extra[0]!r}, which is not in the frame {frame!r}")
         if missing:
@@ -50,18 +98,24 @@ def likelihood_vector(frame: Frame, likelihoods) -> np.ndarray:
             )
         values = [likelihoods[x] for x in frame]
     else:
-        values = list(np.asarray(likelihoods, dtype=object).ravel()) if not isinstance(likelihoods, np.ndarray) or likelihoods.dtype == object else list(likelihoods.ravel())
+        if isinstance(likelihoods, (str, bytes)):
+            raise LikelihoodError(f"likelihoods must be numbers in [0, 1], got the string {likelihoods!r}")
+        try:
+            arr = np.asarray(likelihoods, dtype=object) if not isinstance(likelihoods, np.ndarray) else likelihoods
+        except ValueError:  # ragged nested sequences
+            raise LikelihoodError("likelihoods must be a flat sequence of numbers, one per element") from None
+        if arr.ndim != 1:
+            raise LikelihoodError(f"likelihoods must be one-dimensional (one per element, frame order), got shape {arr.shape}")
+        values = list(arr)
         if len(values) != frame.n:
             raise LikelihoodError(f"expected {frame.n} likelihoods (one per element, frame order), got {len(values)}")
-    exact = all(isinstance(v, (int, Rational, np.integer)) and not isinstance(v, (bool, np.bool_)) for v in values)
+    values = [_likelihood_value(v) for v in values]
+    exact = all(isinstance(v, (int, Rational, np.integer)) for v in values)
     if exact:
         vec = np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in values], dtype=object)
         bad = [v for v in vec if not 0 <= v <= 1]
     else:
-        try:
-            vec = np.array([float(v) for v in values])
-        except (TypeError, ValueError):
-            raise LikelihoodError("likelihoods must be numbers in [0, 1]") from None
+        vec = np.array([float(v) for v in values], dtype=float).reshape(len(values))
         bad = vec[~((vec >= 0) & (vec <= 1))].tolist()
     if bad:
         raise LikelihoodError(
@@ -74,32 +128,56 @@ def likelihood_vector(frame: Frame, likelihoods) -> np.ndarray:
 class GBT:
     """The belief function induced on Θ by singleton likelihoods through the GBT (Eq. 2.70–2.74).
 
+    Sets may be given as any subset form or, for vectorised queries on big frames, as a boolean
+    array of shape (..., n); then an array of values is returned. Float queries work in log space
+    and never underflow, whatever the frame size; exact likelihoods give exact Fractions.
+
     Parameters
     ----------
-    frame : Frame
+    frame : Frame or str
         Θ_X.
     likelihoods : mapping or sequence
         l(x) = pl[x](Y) ∈ [0, 1] for every x (mapping label -> value or frame-order sequence).
     *more : mapping or sequence
-        Likelihoods of further conditionally independent observations; multiplied in (Eq. 2.77).
+        Likelihoods of further conditionally independent observations; multiplied in (Eq. 2.76–2.77),
+        which is Dempster's combination m[y₁, y₂] = m[y₁] ⊕ m[y₂] of the separate GBT beliefs
+        (Eq. 2.58, 2.78).
     normalize : bool, default True
         Apply η of Eq. (2.74); False gives the unnormalized versions.
 
-    Sets may be given as any subset form or, for vectorised queries on big frames, as a boolean
-    array of shape (..., n); then an array of values is returned.
+    Attributes
+    ----------
+    likelihoods : numpy.ndarray
+        The (multiplied) likelihoods: object Fractions if every given value was an int or Fraction,
+        else float64 — a single float anywhere makes the GBT a float one (:attr:`exact` False).
+    exact : bool
+        Whether the values returned are exact Fractions.
+
+    Raises
+    ------
+    LikelihoodError
+        Invalid likelihoods (see :func:`likelihood_vector`).
+    OptionError
+        If ``normalize`` is not a bool.
+
+    Examples
+    --------
+    >>> g = GBT("abc", [0.9, 0.5, 0.1])
+    >>> round(g.pl("a"), 4), round(g.bel("ab"), 4)
+    (0.9424, 0.8953)
     """
 
-    def __init__(self, frame: Frame | str, likelihoods, *more, normalize: bool = True):
+    def __init__(self, frame: Frame | str, likelihoods: Likelihoods, *more: Likelihoods, normalize: bool = True) -> None:
         self.frame = as_frame(frame)
-        lik = likelihood_vector(self.frame, likelihoods)
-        for extra in more:
-            other = likelihood_vector(self.frame, extra)
-            if lik.dtype == object and other.dtype != object:
-                lik = lik.astype(float)
-            lik = lik * other
+        if not isinstance(normalize, (bool, np.bool_)):
+            raise OptionError(f"normalize must be True or False, got {normalize!r}")
+        vectors = [likelihood_vector(self.frame, likelihoods)] + [likelihood_vector(self.frame, extra) for extra in more]
+        self.exact = all(v.dtype == object for v in vectors)
+        lik = vectors[0] if self.exact else vectors[0].astype(float)
+        for other in vectors[1:]:
+            lik = lik * (other if self.exact else other.astype(float))
         self.likelihoods = lik
-        self.exact = lik.dtype == object
-        self.normalize = normalize
+        self.normalize = bool(normalize)
         if self.exact:
             self._none = _prod(1 - x for x in lik)  # Π (1 − l): the unnormalized mass of ∅
         else:
@@ -109,83 +187,158 @@ class GBT:
             self._log_none = float(self._log_1ml.sum())
 
     # -- normalization ------------------------------------------------------------------
-    @property
-    def eta(self):
-        """η = 1 / (1 − Π_Θ (1 − l(x))) (Eq. 2.74), or 1 if unnormalized."""
+    def _inv_eta(self) -> Any:
+        """1/η = 1 − Π_Θ (1 − l(x)) (Eq. 2.74), or 1 if unnormalized; TotalConflictError if 0."""
         if not self.normalize:
             return Fraction(1) if self.exact else 1.0
-        inv = (1 - self._none) if self.exact else -np.expm1(self._log_none)
+        inv = (1 - self._none) if self.exact else float(-np.expm1(self._log_none))
         if inv == 0:
             raise TotalConflictError(
                 "every likelihood is 0: the observation is impossible under every x, so the normalized GBT is "
                 "undefined; use normalize=False to keep the mass on ∅"
             )
-        return 1 / inv if self.exact else float(1 / inv)
+        return inv
 
-    def _sel(self, subset) -> np.ndarray:
+    @property
+    def eta(self) -> Any:
+        """η = 1 / (1 − Π_Θ (1 − l(x))) (Eq. 2.74), or 1 if unnormalized.
+
+        Raises
+        ------
+        TotalConflictError
+            If normalized and every likelihood is 0.
+        AccuracyError
+            If η is too large for a float (1/η below ~1e-308; the set queries still work, they
+            divide by 1/η instead of multiplying by η).
+        """
+        inv = self._inv_eta()
+        if self.exact:
+            return 1 / inv
+        if inv < 1 / np.finfo(float).max:
+            raise AccuracyError(f"η = 1/{inv:.3g} overflows a float; use the set queries (m, bel, pl, q, log_q), "
+                                "which divide by 1/η, or exact Fraction likelihoods")
+        return 1.0 / inv
+
+    def _sel(self, subset: Any) -> np.ndarray:
         if isinstance(subset, np.ndarray) and subset.dtype == bool:
-            if subset.shape[-1] != self.frame.n:
-                raise LikelihoodError(f"boolean sets need last dimension {self.frame.n}, got shape {subset.shape}")
+            if subset.ndim == 0 or subset.shape[-1] != self.frame.n:
+                raise ShapeError(f"boolean sets need last dimension {self.frame.n}, got shape {subset.shape}")
             return subset
         return masks_to_bool([self.frame.mask(subset)], self.frame.n)[0]
 
-    def _out(self, value, subset):
+    def _out(self, value: Any, subset: Any) -> Any:
         if isinstance(subset, np.ndarray) and subset.dtype == bool:
             return value
         return value if self.exact else float(value)
 
     # -- the four representations -------------------------------------------------------------
-    def log_q(self, subset):
-        """log q[Y](X) = log η + Σ_{x∈X} log l(x) (Eq. 2.73 in log space; −inf if some l(x) = 0; 0 at ∅)."""
+    def log_q(self, subset: Any) -> Any:
+        """log q[Y](X) = log η + Σ_{x∈X} log l(x) (Eq. 2.73 in log space; −inf if some l(x) = 0; 0 at ∅).
+
+        Parameters
+        ----------
+        subset : subset-like or numpy.ndarray of bool
+            X, or a boolean array (..., n) of sets.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            Natural logarithm of q[Y](X) (a float also for exact likelihoods: logs are not rational).
+        """
         X = self._sel(subset)
         if self.exact:
-            raise TypeError("log_q is for float likelihoods; use q() for exact values")
+            if not X.any():
+                return 0.0
+            terms = [l for l, s in zip(self.likelihoods, X) if s]
+            if any(l == 0 for l in terms):
+                return -math.inf
+            return sum(_log_fraction(l) for l in terms) - _log_fraction(self._inv_eta())
         with np.errstate(invalid="ignore"):
-            value = np.where(X, self._log_l, 0.0).sum(axis=-1) + np.log(self.eta)
+            value = np.where(X, self._log_l, 0.0).sum(axis=-1) - math.log(self._inv_eta())
         value = np.where(X.any(axis=-1), value, 0.0)  # q(∅) = 1: all the mass
         return self._out(value, subset)
 
-    def q(self, subset):
-        """q[Y](X) = η Π_{x∈X} l(x) for X ≠ ∅ (Eq. 2.73); q(∅) = 1."""
+    def q(self, subset: Any) -> Any:
+        """q[Y](X) = η Π_{x∈X} l(x) for X ≠ ∅ (Eq. 2.73); q(∅) = 1.
+
+        Parameters
+        ----------
+        subset : subset-like or numpy.ndarray of bool
+            X, or a boolean array (..., n) of sets.
+
+        Returns
+        -------
+        Fraction, float or numpy.ndarray
+        """
         X = self._sel(subset)
         if self.exact:
-            return self.eta * _prod(l for l, s in zip(self.likelihoods, X) if s) if X.any() else Fraction(1)
+            return _prod(l for l, s in zip(self.likelihoods, X) if s) / self._inv_eta() if X.any() else Fraction(1)
         return self._out(np.exp(self.log_q(X)), subset)
 
-    def m(self, subset):
-        """m[Y](X) = η Π_{x∈X} l(x) Π_{x∉X} (1 − l(x)) (Eq. 2.70)."""
+    def m(self, subset: Any) -> Any:
+        """m[Y](X) = η Π_{x∈X} l(x) Π_{x∉X} (1 − l(x)) (Eq. 2.70).
+
+        Parameters
+        ----------
+        subset : subset-like or numpy.ndarray of bool
+            X, or a boolean array (..., n) of sets.
+
+        Returns
+        -------
+        Fraction, float or numpy.ndarray
+        """
         X = self._sel(subset)
         if self.exact:
             if self.normalize and not X.any():
                 return Fraction(0)
-            return self.eta * _prod(l if s else 1 - l for l, s in zip(self.likelihoods, X))
+            return _prod(l if s else 1 - l for l, s in zip(self.likelihoods, X)) / self._inv_eta()
         with np.errstate(invalid="ignore"):
             log = np.where(X, self._log_l, self._log_1ml).sum(axis=-1)
-        value = np.exp(log) * self.eta
+        value = np.exp(log - math.log(self._inv_eta()))
         if not self.normalize:
             return self._out(value, subset)
         return self._out(np.where(X.any(axis=-1), value, 0.0), subset)
 
-    def pl(self, subset):
-        """pl[Y](X) = η (1 − Π_{x∈X} (1 − l(x))) (Eq. 2.72), via −expm1 of a sum of log1p."""
+    def pl(self, subset: Any) -> Any:
+        """pl[Y](X) = η (1 − Π_{x∈X} (1 − l(x))) (Eq. 2.72), via −expm1 of a sum of log1p.
+
+        Parameters
+        ----------
+        subset : subset-like or numpy.ndarray of bool
+            X, or a boolean array (..., n) of sets.
+
+        Returns
+        -------
+        Fraction, float or numpy.ndarray
+        """
         X = self._sel(subset)
         if self.exact:
-            return self.eta * (1 - _prod(1 - l for l, s in zip(self.likelihoods, X) if s))
-        value = -np.expm1(np.where(X, self._log_1ml, 0.0).sum(axis=-1)) * self.eta
-        return self._out(value, subset)
+            return (1 - _prod(1 - l for l, s in zip(self.likelihoods, X) if s)) / self._inv_eta()
+        value = -np.expm1(np.where(X, self._log_1ml, 0.0).sum(axis=-1)) / self._inv_eta()
+        return self._out(np.minimum(value, 1.0), subset)
 
-    def bel(self, subset):
-        """bel[Y](X) = η Π_{x∉X} (1 − l(x)) − η Π_{x∈Θ} (1 − l(x)) (Eq. 2.71), bel[x](Ȳ) = 1 − l(x)."""
+    def bel(self, subset: Any) -> Any:
+        """bel[Y](X) = η Π_{x∉X} (1 − l(x)) − η Π_{x∈Θ} (1 − l(x)) (Eq. 2.71), bel[x](Ȳ) = 1 − l(x).
+
+        Parameters
+        ----------
+        subset : subset-like or numpy.ndarray of bool
+            X, or a boolean array (..., n) of sets.
+
+        Returns
+        -------
+        Fraction, float or numpy.ndarray
+        """
         X = self._sel(subset)
         if self.exact:
             outside = _prod(1 - l for l, s in zip(self.likelihoods, X) if not s)
-            return self.eta * (outside - self._none)
+            return (outside - self._none) / self._inv_eta()
         outside = np.where(X, 0.0, self._log_1ml).sum(axis=-1)
         # e^a − e^b = e^a (1 − e^{b−a}) with b ≤ a; stable for tiny products
         with np.errstate(invalid="ignore"):
             value = np.exp(outside) * -np.expm1(self._log_none - outside)
-        value = np.where(np.isfinite(outside), value, 0.0) * self.eta
-        return self._out(value, subset)
+        value = np.where(np.isfinite(outside), value, 0.0) / self._inv_eta()
+        return self._out(np.minimum(value, 1.0), subset)
 
     # -- as a mass function ----------------------------------------------------------------------
     def to_mass_function(self) -> MassFunction:
@@ -194,9 +347,21 @@ class GBT:
         Elements with l(x) = 1 are in every focal set and those with l(x) = 0 in none, so the
         focal sets are the 2^u subsets of the u "uncertain" elements (Kronecker product, no
         loop over sets); u must allow a dense vector.
+
+        Returns
+        -------
+        MassFunction
+            Exact if :attr:`exact`; normalized unless ``normalize=False``.
+
+        Raises
+        ------
+        TotalConflictError
+            If normalized and every likelihood is 0.
+        FrameTooLargeError
+            If more than 2^26 (float) or 2^20 (exact) focal sets would be needed.
         """
         if self.normalize:
-            _ = self.eta  # raises TotalConflictError (naming normalize=False) if every likelihood is 0
+            self._inv_eta()  # raises TotalConflictError (naming normalize=False) if every likelihood is 0
         lik = self.likelihoods
         n = self.frame.n
         sure = np.array([l == 1 for l in lik], dtype=bool)
@@ -218,19 +383,48 @@ class GBT:
         return MassFunction._from_arrays(self.frame, masks.astype(mask_dtype(n)), v, self.exact, normalize=self.normalize)
 
 
-def _prod(values):
+def _log_fraction(x: Fraction) -> float:
+    """log of a positive Fraction without the float underflow of log(float(x))."""
+    return math.log(x.numerator) - math.log(x.denominator)
+
+
+def _prod(values: Any) -> Fraction:
     out = Fraction(1)
     for v in values:
         out *= v
     return out
 
 
-def gbt(frame: Frame | str, likelihoods, *more, normalize: bool = True) -> MassFunction:
+def gbt(frame: Frame | str, likelihoods: Likelihoods, *more: Likelihoods, normalize: bool = True) -> MassFunction:
     """The GBT mass function m[y](X) of Eq. (2.70) (normalized by η of 2.74 unless ``normalize=False``).
 
-    ``likelihoods`` maps each x ∈ Θ to pl[x](y); further arguments are the likelihoods of more
-    conditionally independent observations (Eq. 2.76–2.77). For single-set queries on big frames
-    use :class:`GBT` directly.
+    For single-set queries on big frames use :class:`GBT` directly.
+
+    Parameters
+    ----------
+    frame : Frame or str
+        Θ_X.
+    likelihoods : mapping or sequence
+        l(x) = pl[x](y) ∈ [0, 1] for every x ∈ Θ.
+    *more : mapping or sequence
+        Likelihoods of further conditionally independent observations (Eq. 2.76–2.77).
+    normalize : bool, default True
+        Apply η (Eq. 2.74).
+
+    Returns
+    -------
+    MassFunction
+        Exact only if every likelihood is an int or Fraction; any float among them gives a float
+        result (see :func:`likelihood_vector`).
+
+    Raises
+    ------
+    LikelihoodError
+        Invalid likelihoods.
+    TotalConflictError
+        If normalized and every likelihood is 0.
+    FrameTooLargeError
+        If more than 26 (float) or 20 (exact) likelihoods lie strictly between 0 and 1.
 
     Examples
     --------
@@ -242,25 +436,84 @@ def gbt(frame: Frame | str, likelihoods, *more, normalize: bool = True) -> MassF
     return GBT(frame, likelihoods, *more, normalize=normalize).to_mass_function()
 
 
-def gbt_posterior_by_dempster(prior: MassFunction, likelihoods, *more, normalize: bool = True) -> MassFunction:
-    """m[y, e₀] = m[y] ⊕ m[e₀] (Eq. 2.75) literally: the GBT mass function combined with the prior."""
-    from .rules import conjunctive
-    m = gbt(prior.frame, likelihoods, *more, normalize=False)
-    return dempster(m, prior) if normalize else conjunctive(m, prior)
+def gbt_posterior_by_dempster(prior: MassFunction, likelihoods: Likelihoods, *more: Likelihoods,
+                              normalize: bool = True) -> MassFunction:
+    """m[y, e₀] = m[y] ⊕ m[e₀] (Eq. 2.75, an instance of Eq. 2.58) literally: the GBT mass function combined with the prior.
 
+    The oracle for :func:`gbt_posterior`.
 
-def gbt_posterior(prior: MassFunction, likelihoods, *more, normalize: bool = True) -> MassFunction:
-    """Posterior m[y, e₀] from a prior m[e₀] and likelihoods pl[x](y) (Eq. 2.75, 2.80–2.81).
+    Parameters
+    ----------
+    prior : MassFunction
+        m[e₀] on Θ_X.
+    likelihoods : mapping or sequence
+        l(x) = pl[x](y) for every x.
+    *more : mapping or sequence
+        Likelihoods of further observations (Eq. 2.77).
+    normalize : bool, default True
+        Dempster's rule (True) or the conjunctive rule (False).
 
-    In commonality form: q[y, e₀](A) ∝ q[e₀](A) Π_{x∈A} l(x), the GBT's q (2.73) times the
-    prior's (2.36); one dense pass, O(n·2^n). With a Bayesian prior and probabilistic
-    likelihoods this is Bayes' theorem (2.79–2.82).
+    Returns
+    -------
+    MassFunction
+        Exact only if the prior and every likelihood are exact.
 
     Raises
     ------
+    MassError
+        If ``prior`` is not a MassFunction.
+    LikelihoodError
+        Invalid likelihoods.
+    TotalConflictError
+        If normalized and the observation is impossible under every focal set of the prior.
+    """
+    from .rules import conjunctive
+    require_mass_function(prior, "prior")
+    m = gbt(prior.frame, likelihoods, *more, normalize=False)
+    if not (m.exact and prior.exact):  # mixed exact/float input gives a float result
+        m, prior = m.to_float(), prior.to_float()
+    return dempster(m, prior) if normalize else conjunctive(m, prior)
+
+
+def gbt_posterior(prior: MassFunction, likelihoods: Likelihoods, *more: Likelihoods, normalize: bool = True) -> MassFunction:
+    """Posterior m[y, e₀] from a prior m[e₀] and likelihoods pl[x](y) (Eq. 2.75, 2.80–2.81).
+
+    m[y, e₀] = m[y] ⊕ m[e₀] is Eq. (2.58) with the observation and the prior as the two pieces of
+    evidence. In commonality form: q[y, e₀](A) ∝ q[e₀](A) Π_{x∈A} l(x), the GBT's q (2.73) times
+    the prior's (2.36); one dense pass, O(n·2^n). With a Bayesian prior and probabilistic
+    likelihoods this is Bayes' theorem (2.79–2.82).
+
+    Parameters
+    ----------
+    prior : MassFunction
+        m[e₀] on Θ_X (a dense 2^n pass: small frames).
+    likelihoods : mapping or sequence
+        l(x) = pl[x](y) for every x.
+    *more : mapping or sequence
+        Likelihoods of further observations (Eq. 2.77).
+    normalize : bool, default True
+        Normalize the posterior (Dempster's rule) or keep the conflict on ∅ (conjunctive rule).
+
+    Returns
+    -------
+    MassFunction
+        Exact only if the prior and every likelihood are exact (a float anywhere gives floats).
+
+    Raises
+    ------
+    MassError
+        If ``prior`` is not a MassFunction.
+    LikelihoodError
+        Invalid likelihoods.
+    FrameTooLargeError
+        If the frame is too large for dense vectors.
     TotalConflictError
         If ``normalize`` and the observation is impossible under every focal set of the prior.
+    AccuracyError
+        If the posterior's non-empty masses all underflow in floating point although the
+        observation is possible (e.g. prior masses and likelihoods of 1e-300); use exact inputs.
     """
+    require_mass_function(prior, "prior")
     g = GBT(prior.frame, likelihoods, *more, normalize=False)
     exact = prior.exact and g.exact
     p = prior if exact else prior.to_float()
@@ -277,9 +530,19 @@ def gbt_posterior(prior: MassFunction, likelihoods, *more, normalize: bool = Tru
     # give small unnormalized masses that are not noise
     post[0] = Fraction(0) if exact else 0.0
     total = post.sum()
-    if total <= 0:
-        raise TotalConflictError(
-            "the observation is impossible under every focal set of the prior (total conflict); "
-            "use normalize=False to keep the conflict on ∅"
+    if exact and total <= 0:
+        raise TotalConflictError(_IMPOSSIBLE)
+    if not exact and not total > np.finfo(float).tiny:  # zero, subnormal (few digits left) or negative noise
+        # is the observation really impossible? some focal set of the prior must hold an x with l(x) > 0
+        possible = masks_to_bool(p.masks, p.frame.n) @ (lik > 0)
+        if not np.any(possible & (p.masks != 0)):
+            raise TotalConflictError(_IMPOSSIBLE)
+        raise AccuracyError(
+            f"the posterior's non-empty masses sum to {float(total):.3g}: they underflow in floating point although the "
+            "observation is possible; pass exact inputs (prior.to_exact(), Fraction likelihoods) for this case"
         )
     return MassFunction.from_dense(prior.frame, post / total, normalize=True, atol=ZERO_TOL)
+
+
+_IMPOSSIBLE = ("the observation is impossible under every focal set of the prior (total conflict); "
+               "use normalize=False to keep the conflict on ∅")

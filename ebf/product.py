@@ -18,16 +18,34 @@ import numpy as np
 from .errors import FrameError, FrameMismatchError, SubsetError
 from .frame import Frame, SubsetLike, bool_to_masks, masks_to_bool
 from .mass import MassFunction, as_frame
+from .conditioning import require_mass_function
 
 __all__ = ["ProductFrame", "product_frame", "as_product_frame", "vacuous_extension", "marginalize", "cylinder", "rectangle"]
 
 
 class ProductFrame(Frame):
-    """The product Θ₁ × … × Θ_k of frames (Sect. 2.3); labels are tuples, row-major bit order."""
+    """The product Θ₁ × … × Θ_k of frames (Sect. 2.3); labels are tuples, row-major bit order.
+
+    Parameters
+    ----------
+    *factors : Frame, str or iterable of labels
+        The factor frames Θ₁, …, Θ_k (at least two).
+
+    Raises
+    ------
+    FrameError
+        Fewer than two factors, or a factor that is not a valid frame.
+
+    Examples
+    --------
+    >>> P = ProductFrame("ab", "xyz")
+    >>> P.shape, P.labels[1]
+    ((2, 3), ('a', 'y'))
+    """
 
     __slots__ = ("factors",)
 
-    def __init__(self, *factors: Frame | str | Iterable):
+    def __init__(self, *factors: Frame | str | Iterable) -> None:
         if len(factors) < 2:
             raise FrameError("a product frame needs at least two factor frames")
         fs = tuple(as_frame(f) for f in factors)
@@ -43,13 +61,37 @@ class ProductFrame(Frame):
         return "ProductFrame(" + ", ".join(repr(f) for f in self.factors) + ")"
 
     def _axes(self, axes: int | Sequence[int]) -> tuple[int, ...]:
-        ax = (axes,) if isinstance(axes, (int, np.integer)) else tuple(axes)
-        if not ax or any(not 0 <= a < len(self.factors) for a in ax) or len(set(ax)) != len(ax):
-            raise FrameError(f"axes {axes!r} must be distinct factor indices in 0..{len(self.factors) - 1}")
+        k = len(self.factors)
+        bad = FrameError(f"axes {axes!r} must be distinct factor indices in 0..{k - 1} (an int or a sequence of ints)")
+        if isinstance(axes, (int, np.integer)) and not isinstance(axes, (bool, np.bool_)):
+            ax = (axes,)
+        elif isinstance(axes, (str, bytes)) or not isinstance(axes, Iterable):
+            raise bad
+        else:
+            ax = tuple(axes)
+        if not ax or len(set(ax)) != len(ax) or any(
+                isinstance(a, (bool, np.bool_)) or not isinstance(a, (int, np.integer)) or not 0 <= a < k for a in ax):
+            raise bad
         return tuple(sorted(int(a) for a in ax))
 
     def sub_frame(self, axes: int | Sequence[int]) -> Frame:
-        """The frame of the factors ``axes`` (a factor itself, or a smaller product)."""
+        """The frame of the factors ``axes`` (a factor itself, or a smaller product).
+
+        Parameters
+        ----------
+        axes : int or sequence of int
+            Distinct factor indices.
+
+        Returns
+        -------
+        Frame
+            The factor (one index) or the :class:`ProductFrame` of the chosen factors, in index order.
+
+        Raises
+        ------
+        FrameError
+            If ``axes`` are not distinct valid factor indices.
+        """
         ax = self._axes(axes)
         if len(ax) == 1:
             return self.factors[ax[0]]
@@ -57,7 +99,23 @@ class ProductFrame(Frame):
 
 
 def product_frame(*factors: Frame | str | Iterable) -> ProductFrame:
-    """Θ₁ × Θ₂ × … as a :class:`ProductFrame`, the joint frame of Sect. 2.3."""
+    """Θ₁ × Θ₂ × … as a :class:`ProductFrame`, the joint frame of Sect. 2.3.
+
+    Parameters
+    ----------
+    *factors : Frame, str or iterable of labels
+        The factor frames (at least two).
+
+    Returns
+    -------
+    ProductFrame
+        Labels are tuples (x₁, …, x_k) in row-major order.
+
+    Raises
+    ------
+    FrameError
+        Fewer than two factors, or a malformed factor.
+    """
     return ProductFrame(*factors)
 
 
@@ -88,8 +146,29 @@ def marginalize(m: MassFunction, axes: int | Sequence[int]) -> MassFunction:
 
     Each focal set of the joint mass function is projected onto the factors ``axes``
     (an element of the projection is kept if some joint element above it is in the set).
+
+    Parameters
+    ----------
+    m : MassFunction
+        A mass function on a :class:`ProductFrame`.
+    axes : int or sequence of int
+        The factors to keep.
+
+    Returns
+    -------
+    MassFunction
+        The marginal on ``m.frame.sub_frame(axes)``; exact if ``m`` is.
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a MassFunction.
+    FrameMismatchError
+        If ``m`` is not defined on a product frame.
+    FrameError
+        If ``axes`` are not distinct valid factor indices.
     """
-    P = as_product_frame(m.frame)
+    P = as_product_frame(require_mass_function(m).frame)
     ax = P._axes(axes)
     target = P.sub_frame(ax)
     B = masks_to_bool(m.masks, P.n).reshape((len(m),) + P.shape)
@@ -105,7 +184,31 @@ def vacuous_extension(m: MassFunction, frame: ProductFrame, axes: int | Sequence
     ``axes`` names the factor(s) of ``frame`` on which ``m`` is defined; ``m.frame`` must equal
     that factor (or the product of those factors). Marginalizing back gives m, and the
     marginal on the added factors is vacuous (Eq. 2.52–2.53).
+
+    Parameters
+    ----------
+    m : MassFunction
+        A mass function on the factor(s) ``axes``.
+    frame : ProductFrame
+        The joint frame to extend to.
+    axes : int or sequence of int
+        The factor(s) of ``frame`` that ``m`` lives on.
+
+    Returns
+    -------
+    MassFunction
+        m^{↑frame}: each focal set A becomes the cylinder A × Θ_rest; exact if ``m`` is.
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a MassFunction.
+    FrameMismatchError
+        If ``frame`` is not a product frame, or ``m.frame`` is not its factor(s) ``axes``.
+    FrameError
+        If ``axes`` are not distinct valid factor indices.
     """
+    require_mass_function(m)
     P = as_product_frame(frame)
     ax = P._axes(axes)
     sub = P.sub_frame(ax)
@@ -122,7 +225,31 @@ def vacuous_extension(m: MassFunction, frame: ProductFrame, axes: int | Sequence
 
 
 def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
-    """Mask of the cylinder {x : x_axis ∈ A}, A extended by all other factors (the focal sets of Eq. 2.48–2.49)."""
+    """Mask of the cylinder {x : x_axis ∈ A}, A extended by all other factors (the focal sets of Eq. 2.48–2.49).
+
+    Parameters
+    ----------
+    frame : ProductFrame
+        The joint frame.
+    axis : int
+        The factor on which A is given.
+    subset : subset-like
+        A ⊆ Θ_axis.
+
+    Returns
+    -------
+    int
+        The bitmask of A × (the other factors) on ``frame``.
+
+    Raises
+    ------
+    FrameMismatchError
+        If ``frame`` is not a product frame.
+    FrameError
+        If ``axis`` is not a factor index.
+    SubsetError
+        If ``subset`` is not a subset of factor ``axis``.
+    """
     P = as_product_frame(frame)
     (a,) = P._axes(axis)
     factor = P.factors[a]
@@ -133,10 +260,31 @@ def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
 
 
 def rectangle(frame: ProductFrame, subsets: Sequence[SubsetLike]) -> int:
-    """Mask of A₁ × A₂ × … (one subset per factor); "A, B" in the notation of Sect. 2.3 (Eq. 2.50–2.51, 2.68)."""
+    """Mask of A₁ × A₂ × … (one subset per factor); "A, B" in the notation of Sect. 2.3 (Eq. 2.50–2.51, 2.68).
+
+    Parameters
+    ----------
+    frame : ProductFrame
+        The joint frame.
+    subsets : sequence of subset-like
+        One subset of each factor, in factor order.
+
+    Returns
+    -------
+    int
+        The bitmask of the Cartesian product of ``subsets``.
+
+    Raises
+    ------
+    FrameMismatchError
+        If ``frame`` is not a product frame.
+    SubsetError
+        If ``subsets`` is not a sequence of one subset per factor, or one of them is invalid.
+    """
     P = as_product_frame(frame)
-    if len(subsets) != len(P.factors):
-        raise SubsetError(f"a rectangle needs one subset per factor ({len(P.factors)}), got {len(subsets)}")
+    if isinstance(subsets, (str, bytes)) or not isinstance(subsets, Sequence) or len(subsets) != len(P.factors):
+        got = len(subsets) if isinstance(subsets, Sequence) else type(subsets).__name__
+        raise SubsetError(f"a rectangle needs a sequence of one subset per factor ({len(P.factors)}), got {got}")
     grid = np.ones(P.shape, dtype=bool)
     for i, (f, s) in enumerate(zip(P.factors, subsets)):
         sel = masks_to_bool([f.mask(s)], f.n)[0]

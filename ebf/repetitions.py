@@ -15,7 +15,9 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from typing import Any
 
-from .errors import EBFError
+import numpy as np
+
+from .errors import OptionError, ShapeError
 
 __all__ = ["run_repetitions", "default_workers"]
 
@@ -32,6 +34,17 @@ def default_workers() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # not on Linux
         return max(1, os.cpu_count() or 1)
+
+
+def _argument_tuples(runs: Any) -> list[tuple]:
+    if isinstance(runs, (str, bytes)) or not isinstance(runs, Iterable):
+        raise ShapeError(f"runs must be an iterable of argument tuples, one per run, got {type(runs).__name__}")
+    out = []
+    for i, r in enumerate(runs):
+        if isinstance(r, (str, bytes)) or not isinstance(r, Iterable):
+            raise ShapeError(f"runs[{i}] must be a tuple of fn's arguments (e.g. (seed,)), got {r!r}")
+        out.append(tuple(r))
+    return out
 
 
 def _call(fn: Callable[..., Any], args: Sequence[Any]) -> Any:
@@ -65,9 +78,11 @@ def run_repetitions(fn: Callable[..., Any], runs: Iterable[Sequence[Any]], execu
 
     Raises
     ------
-    EBFError
-        If ``fn`` is not callable, ``workers`` is not a positive integer, or both ``executor`` and
-        ``workers`` are given.
+    OptionError
+        If ``fn`` is not callable, ``executor`` has no ``map``, ``workers`` is not a positive
+        integer, or both ``executor`` and ``workers`` are given.
+    ShapeError
+        If ``runs`` is not an iterable of argument sequences.
 
     Examples
     --------
@@ -79,15 +94,16 @@ def run_repetitions(fn: Callable[..., Any], runs: Iterable[Sequence[Any]], execu
     [8, 9]
     """
     if not callable(fn):
-        raise EBFError(f"fn must be callable, got {type(fn).__name__}")
+        raise OptionError(f"fn must be callable, got {type(fn).__name__}")
     if executor is not None and workers is not None:
-        raise EBFError("pass either an executor or a number of workers for the default pool, not both")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise EBFError(f"workers must be a positive integer, got {workers!r}")
-    runs = [tuple(r) for r in runs]
+        raise OptionError("pass either an executor or a number of workers for the default pool, not both")
+    if workers is not None and (isinstance(workers, (bool, np.bool_)) or not isinstance(workers, (int, np.integer))
+                                or workers < 1):
+        raise OptionError(f"workers must be a positive integer, got {workers!r}")
+    if executor is not None and not callable(getattr(executor, "map", None)):
+        raise OptionError(f"executor must be a concurrent.futures.Executor (with .map), got {type(executor).__name__}")
+    runs = _argument_tuples(runs)
     if executor is not None:
-        if not hasattr(executor, "map"):
-            raise EBFError(f"executor must be a concurrent.futures.Executor (with .map), got {type(executor).__name__}")
         return list(executor.map(_call, [fn] * len(runs), runs))
     n = default_workers() if workers is None else workers
     if n == 1 or len(runs) <= 1:

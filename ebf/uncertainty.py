@@ -9,13 +9,17 @@ yields the maximizing distribution — exact Fractions for an exact mass functio
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Iterable
+import numbers
+from collections.abc import Iterable, Mapping
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
-from .errors import EBFError, FrameTooLargeError, MassError
+from .conditioning import require_mass_function
+from .errors import FrameTooLargeError, MassError, OptionError, SubsetError
 from .frame import popcount
+from .validation import as_probability_vector
 from .mass import MassFunction, SUM_TOL
 from .decision import pignistic_vector
 from . import transforms as T
@@ -29,55 +33,154 @@ __all__ = [
 MAX_AU_BITS = 22
 
 
-def _log(base: float | None):
+def _log_base(base: Any) -> float:
+    """ln(base), the divisor that turns nats into the unit of ``base`` (1 for ``None``, nats)."""
     if base is None:
-        return math.log
-    if base <= 0 or base == 1:
-        raise EBFError(f"logarithm base must be positive and not 1, got {base}")
-    lb = math.log(base)
-    return lambda x: math.log(x) / lb
+        return 1.0
+    if isinstance(base, (bool, np.bool_)) or not isinstance(base, (numbers.Real, np.integer, np.floating)) \
+            or not math.isfinite(base) or base <= 0 or base == 1:
+        raise OptionError(f"the logarithm base must be a finite number > 0 and != 1 (2 for bits, None for nats), got {base!r}")
+    return math.log(base)
 
 
-def shannon_entropy(probabilities, base: float | None = 2) -> float:
-    """H(P) = −Σ_x P(x) log_b P(x) (Eq. 2.85); 0·log 0 = 0. ``base=None`` for nats.
+def _probabilities(probabilities: Any) -> np.ndarray:
+    if isinstance(probabilities, Mapping):
+        values = list(probabilities.values())
+    elif isinstance(probabilities, (str, bytes)) or not isinstance(probabilities, (Iterable, np.ndarray)):
+        raise MassError(f"probabilities must be a mapping or a sequence of numbers, got {type(probabilities).__name__}")
+    else:
+        values = list(np.asarray(probabilities, dtype=object).ravel()) if np.ndim(probabilities) <= 1 else None
+        if values is None:
+            raise MassError(f"probabilities must be one-dimensional, got shape {np.shape(probabilities)}")
+    if any(isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.integer, np.floating)) for v in values):
+        raise MassError("probabilities must be real numbers (not strings, bools or complex numbers)")
+    return as_probability_vector(np.array([float(v) for v in values], dtype=float), "probabilities", atol=SUM_TOL)
 
-    ``probabilities``: a mapping label -> P(x) or a sequence; must be ≥ 0 and sum to 1.
+
+def shannon_entropy(probabilities: Mapping[Any, Any] | Iterable[Any], base: float | None = 2) -> float:
+    """H(P) = −Σ_x P(x) log_b P(x) (Eq. 2.85); 0·log 0 = 0.
+
+    Parameters
+    ----------
+    probabilities : mapping or sequence
+        P(x) for each x: a mapping label -> P(x) or a one-dimensional sequence; finite, ≥ 0,
+        summing to 1 (within 1e-9). Fractions are accepted.
+    base : float or None, default 2
+        The logarithm's base (2: bits); ``None`` for nats.
+
+    Returns
+    -------
+    float
+        H(P) ≥ 0.
+
+    Raises
+    ------
+    MassError
+        Empty, non-numeric, negative, NaN/inf, multi-dimensional, or not summing to 1.
+    OptionError
+        A base that is not a finite number > 0 and != 1.
+
+    Examples
+    --------
+    >>> shannon_entropy([0.5, 0.25, 0.25])
+    1.5
     """
-    values = list(probabilities.values()) if isinstance(probabilities, Mapping) else list(probabilities)
-    p = np.array([float(v) for v in values])
-    if p.size == 0 or not np.all(np.isfinite(p)) or np.any(p < 0):
-        raise MassError("probabilities must be a non-empty set of finite, non-negative numbers")
-    if abs(p.sum() - 1) > SUM_TOL:
-        raise MassError(f"probabilities sum to {p.sum()}, expected 1")
-    log = _log(base)
-    return float(-sum(x * log(x) for x in p if x > 0)) + 0.0
+    p = _probabilities(probabilities)
+    lb = _log_base(base)
+    nz = p[p > 0]
+    return max(float(-(nz * np.log(nz)).sum()) / lb, 0.0) + 0.0  # + 0.0: no -0.0
 
 
-def hartley(subset: int | Iterable, base: float | None = 2) -> float:
-    """Hartley's non-specificity HL(A) = log_b |A| (Eq. 2.86); ``subset`` is A or its size |A| ≥ 1."""
-    size = subset if isinstance(subset, (int, np.integer)) else len(set(subset))
+def hartley(subset: int | Iterable[Any], base: float | None = 2) -> float:
+    """Hartley's non-specificity HL(A) = log_b |A| (Eq. 2.86).
+
+    Parameters
+    ----------
+    subset : int or iterable
+        A itself (any iterable of its elements; duplicates count once) or its size |A| ≥ 1.
+    base : float or None, default 2
+        The logarithm's base; ``None`` for nats.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    SubsetError
+        If A is empty, or ``subset`` is neither a positive int nor an iterable of hashable elements.
+    OptionError
+        An invalid base.
+    """
+    if isinstance(subset, (bool, np.bool_)):
+        raise SubsetError("hartley() takes a set or its size, not a bool")
+    if isinstance(subset, (int, np.integer)):
+        size = int(subset)
+    else:
+        try:
+            size = len(set(subset))
+        except TypeError:
+            raise SubsetError(f"hartley() takes a set (an iterable of hashable elements) or its size, got {subset!r}") from None
     if size < 1:
-        raise EBFError("Hartley's measure is defined for non-empty sets (log 0 is undefined)")
-    return _log(base)(size) + 0.0
+        raise SubsetError("Hartley's measure is defined for non-empty sets (log 0 is undefined)")
+    return math.log(size) / _log_base(base) + 0.0
 
 
 def generalized_hartley(m: MassFunction, base: float | None = 2) -> float:
     """GH(m) = Σ_{A ∈ F_m} m(A) log_b |A| (Eq. 2.87), the non-specificity of m.
 
-    Needs a normalized m (the empty set has no Hartley measure).
+    Parameters
+    ----------
+    m : MassFunction
+        A normalized mass function (the empty set has no Hartley measure).
+    base : float or None, default 2
+        The logarithm's base; ``None`` for nats.
+
+    Returns
+    -------
+    float
+        0 ≤ GH(m) ≤ log_b |Θ|.
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a normalized MassFunction.
+    OptionError
+        An invalid base.
     """
     _require_normalized(m, "the generalized Hartley measure")
-    sizes = popcount(m.masks)
-    log = _log(base)
-    return float(sum(float(v) * log(int(s)) for v, s in zip(m.masses, sizes))) + 0.0
+    lb = _log_base(base)
+    sizes = popcount(m.masks).astype(float)
+    return float(m.masses.astype(float) @ np.log(sizes)) / lb + 0.0
 
 
 def pignistic_entropy(m: MassFunction, base: float | None = 2) -> float:
-    """H_BetP(m) = H(BetP_m) (Eq. 2.89), the thesis' uncertainty measure for Chapter 5."""
+    """H_BetP(m) = H(BetP_m) (Eq. 2.89), the thesis' uncertainty measure for Chapter 5.
+
+    Parameters
+    ----------
+    m : MassFunction
+        Any mass function with some mass off ∅.
+    base : float or None, default 2
+        The logarithm's base; ``None`` for nats.
+
+    Returns
+    -------
+    float
+        0 ≤ H_BetP ≤ log_b |Θ|.
+
+    Raises
+    ------
+    MassError, TotalConflictError, AccuracyError
+        As :func:`ebf.pignistic_vector`.
+    OptionError
+        An invalid base.
+    """
     return shannon_entropy(pignistic_vector(m), base)
 
 
 def _require_normalized(m: MassFunction, what: str) -> None:
+    require_mass_function(m)
     if not m.is_normalized:
         raise MassError(f"{what} is defined for normalized mass functions; call m.normalize() first")
 
@@ -88,7 +191,24 @@ def aggregate_uncertainty_distribution(m: MassFunction) -> dict:
     Algorithm of Meyerowitz et al. (1994): repeatedly pick the non-empty set A of the remaining
     elements maximizing bel(A)/|A| (ties: the largest such A), give each of its elements
     bel(A)/|A|, and pass to the remaining elements the belief bel'(B) = bel(B ∪ A) − bel(A).
-    O(n·2^n) with dense vectors; exact Fractions for an exact m.
+    O(n·2^n) per step with dense vectors; exact Fractions for an exact m.
+
+    Parameters
+    ----------
+    m : MassFunction
+        A normalized mass function on at most ``MAX_AU_BITS`` (float) or 20 (exact) elements.
+
+    Returns
+    -------
+    dict
+        label -> P(label), the maximizing distribution (Fractions for an exact m); P(A) ≥ bel(A).
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a normalized MassFunction.
+    FrameTooLargeError
+        If the frame is too large for the dense algorithm.
     """
     _require_normalized(m, "aggregate uncertainty")
     n = m.frame.n
@@ -132,6 +252,24 @@ def aggregate_uncertainty(m: MassFunction, base: float | None = 2) -> float:
     """Aggregate uncertainty AU(m) = max_{P ∈ 𝒫(bel)} H(P) (Eq. 2.88), computed exactly.
 
     Captures non-specificity and conflict together; equals the Shannon entropy for a
-    Bayesian m and log|Θ| for the vacuous one; H(BetP) ≤ AU ≤ log|Θ|.
+    Bayesian m and log|Θ| for the vacuous one; max(GH, H(BetP)) ≤ AU ≤ log|Θ|.
+
+    Parameters
+    ----------
+    m : MassFunction
+        A normalized mass function (see :func:`aggregate_uncertainty_distribution`).
+    base : float or None, default 2
+        The logarithm's base; ``None`` for nats.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    MassError, FrameTooLargeError
+        As :func:`aggregate_uncertainty_distribution`.
+    OptionError
+        An invalid base.
     """
     return shannon_entropy(aggregate_uncertainty_distribution(m), base)

@@ -73,7 +73,7 @@ def test_f_total_total_conflict_and_bad_input():
         ebf.f_total(a, b)
     with pytest.raises(ebf.MassError, match="normalized"):
         ebf.f_total(MassFunction(F, {"": Fr(1, 2), "a": Fr(1, 2)}), a)
-    with pytest.raises(ebf.MassError, match="'w'"):
+    with pytest.raises(ebf.OptionError, match="'w'"):  # w has no f-total law: an unknown option, not bad masses
         ebf.f_total(a, a, "w")
 
 
@@ -84,7 +84,7 @@ def test_set_conditional_bad_input():
         ebf.set_conditional(mods, ["u", "z"])
     with pytest.raises(ebf.SubsetError, match="non-empty"):
         ebf.set_conditional(mods, [])
-    with pytest.raises(ebf.EBFError, match="non-empty mapping"):
+    with pytest.raises(ebf.MassError, match="non-empty mapping"):
         ebf.set_conditional({}, "u")
     with pytest.raises(ebf.FrameMismatchError):
         ebf.set_conditional({"u": MassFunction.vacuous(F), "v": MassFunction.vacuous("xyz")}, "uv")

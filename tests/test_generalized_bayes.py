@@ -267,5 +267,5 @@ def test_vectorised_boolean_queries(big_frame):
         values = getattr(g, name)(sets)
         assert values.shape == (len(SMALL_SETS),)
         assert np.allclose(values, [getattr(g, name)(X) for X in SMALL_SETS], rtol=1e-12, atol=0)
-    with pytest.raises(ebf.LikelihoodError, match="last dimension"):
+    with pytest.raises(ebf.ShapeError, match="last dimension"):
         g.pl(np.zeros((2, 5), dtype=bool))
