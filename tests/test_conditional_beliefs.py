@@ -88,3 +88,27 @@ def test_set_conditional_bad_input():
         ebf.set_conditional({}, "u")
     with pytest.raises(ebf.FrameMismatchError):
         ebf.set_conditional({"u": MassFunction.vacuous(F), "v": MassFunction.vacuous("xyz")}, "uv")
+
+
+def test_set_conditional_bad_input_raises_ebf_errors():
+    """Once TypeError ('int' object is not iterable, expected MassFunction)."""
+    F = Frame("xy")
+    with pytest.raises(ebf.SubsetError, match="given must be one element"):
+        ebf.set_conditional({"u": MassFunction.vacuous(F)}, 5)
+    with pytest.raises(ebf.MassError, match=r"models\['u'\] must be an ebf.MassFunction"):
+        ebf.set_conditional({"u": 3}, "u")
+    with pytest.raises(ebf.MassError, match="m1 must be"):
+        ebf.f_total(None, MassFunction.vacuous(F))
+    with pytest.raises(ebf.OptionError, match="representation"):
+        ebf.f_total(MassFunction.vacuous(F), MassFunction.vacuous(F), 5)
+
+
+def test_product_laws_refuse_unnormalized_conditionals():
+    """Eq. (2.61)-(2.62) hold for normalized m[a]; with m[u](∅) = 1/2 the product gave bel[A](x) = 1/2,
+    while the disjunctive combination (Eq. 2.59) has bel[A](x) = 1: a silent wrong answer before."""
+    F = Frame("xy")
+    models = {"u": MassFunction(F, {"": Fr(1, 2), "x": Fr(1, 2)}), "v": MassFunction(F, {"x": 1})}
+    assert ebf.set_conditional(models, "uv").bel("x") == 1
+    for fn in (ebf.set_conditional_bel, ebf.set_conditional_pl):
+        with pytest.raises(ebf.MassError, match="normalized"):
+            fn(models, "uv", "x")

@@ -89,3 +89,25 @@ def test_hand_computed_conditioning():
     # on {a, b}: a stays 1/2, bc -> b 1/4, abc -> ab 1/4; pl(ab) = 1
     assert ebf.condition(m, "ab") == MassFunction(F, {"a": Fr(1, 2), "b": Fr(1, 4), "ab": Fr(1, 4)})
     assert ebf.conditional_plausibility(m, "bc", "b") == Fr(1, 2) / Fr(1, 2)
+
+
+# -- bad input (issue 11): an EBFError subclass, never AttributeError or a silently accepted flag --------
+
+@pytest.mark.parametrize("fn", [ebf.condition, ebf.condition_by_combination])
+def test_conditioning_rejects_non_mass_functions_and_non_bool_flags(fn):
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
+        fn({"a": 1}, "a")
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
+        fn(None, "a")
+    m = MassFunction("abc", {"a": Fr(1, 2), "bc": Fr(1, 2)})
+    with pytest.raises(ebf.OptionError, match="normalize must be True or False"):
+        fn(m, "ab", normalize="no")  # a non-empty string used to mean True
+    with pytest.raises(ebf.MassError):
+        ebf.conditional_plausibility(None, "a", "b")
+
+
+def test_require_mass_function():
+    m = MassFunction.vacuous("ab")
+    assert ebf.require_mass_function(m) is m
+    with pytest.raises(ebf.MassError, match="prior must be an ebf.MassFunction, got dict"):
+        ebf.require_mass_function({"a": 1}, "prior")

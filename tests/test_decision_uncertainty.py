@@ -246,3 +246,40 @@ def test_uncertainty_measures_need_normalized_input():
         with pytest.raises(ebf.MassError, match="normalize"):
             fn(m)
     assert ebf.pignistic_entropy(m) == 0.0  # BetP divides by 1 − m(∅)
+
+
+# -- issue 11: bad input and numeric extremes ------------------------------------------------------------------
+
+def test_pignistic_of_subnormal_non_empty_mass_is_an_accuracy_error():
+    """m(∅) = 1, m({a, b}) = 5e-324: the shares m(A)/|A| underflowed to 0 and BetP summed to 0."""
+    m = MassFunction("abc", {"": 1.0, "ab": 5e-324})
+    with pytest.raises(ebf.AccuracyError, match="subnormal"):
+        ebf.pignistic_vector(m)
+    tiny = MassFunction("abc", {"": 1.0, "ab": 1e-300, "abc": 1e-300})  # tiny but normal: fine
+    p = ebf.pignistic_vector(tiny)
+    assert math.isclose(p.sum(), 1.0) and math.isclose(p[0], 0.5 / 2 + 0.5 / 3)
+
+
+def test_decision_and_uncertainty_reject_bad_input():
+    m = MassFunction("abc", {"a": Fr(1, 2), "abc": Fr(1, 2)})
+    for bad in (["1", "2", "3"], [True, False, True], [[1], [2], [3]], [1, None, 2]):
+        with pytest.raises(ebf.ShapeError):  # strings were parsed, bools read as 0/1
+            ebf.expected_value(m, bad)
+    with pytest.raises(ebf.ShapeError, match="mapping or a sequence"):
+        ebf.expected_value(m, 5)
+    with pytest.raises(ebf.SubsetError, match="'z'"):
+        ebf.expected_value(m, {"a": 1, "b": 2, "c": 3, "z": 4})
+    for fn in (ebf.pignistic, ebf.pignistic_vector, ebf.generalized_hartley, ebf.aggregate_uncertainty,
+               ebf.aggregate_uncertainty_distribution, ebf.pignistic_entropy):
+        with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
+            fn(None)
+    for base in (float("nan"), float("inf"), "2", 0, -2, 1, True):
+        with pytest.raises(ebf.OptionError, match="base"):  # base=nan returned nan, base=inf returned 0
+            ebf.shannon_entropy([0.5, 0.5], base=base)
+    for bad in (["0.5", "0.5"], [[0.5, 0.5]], 1.0, [True, False], "ab"):
+        with pytest.raises(ebf.MassError):
+            ebf.shannon_entropy(bad)
+    for bad in (2.0, None, True, [[1], [2]]):
+        with pytest.raises(ebf.SubsetError):
+            ebf.hartley(bad)
+    assert ebf.hartley("abcd") == 2.0 and ebf.hartley(np.int64(8)) == 3.0

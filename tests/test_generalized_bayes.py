@@ -269,3 +269,79 @@ def test_vectorised_boolean_queries(big_frame):
         assert np.allclose(values, [getattr(g, name)(X) for X in SMALL_SETS], rtol=1e-12, atol=0)
     with pytest.raises(ebf.ShapeError, match="last dimension"):
         g.pl(np.zeros((2, 5), dtype=bool))
+
+
+# -- issue 11: exactness of mixed input, bad input, numeric extremes ------------------------------------------
+
+def test_mixed_float_and_fraction_likelihoods_give_a_float_result():
+    """A float likelihood vector times a Fraction one used to be an object array of floats flagged exact:
+    rebuilding the result raised MassError (its float masses did not sum to exactly 1)."""
+    F = Frame("abc")
+    exact, floats = [Fr(1, 2), Fr(1, 3), Fr(1, 4)], [0.5, 0.25, 1.0]
+    for args in ((floats, exact), (exact, floats), ([Fr(1, 2), 0.25, Fr(1, 4)],)):
+        g = GBT(F, *args)
+        assert not g.exact and g.likelihoods.dtype == float
+        m = ebf.gbt(F, *args)
+        assert not m.exact and m.masses.dtype == float
+        rebuilt = MassFunction(F, dict(zip(m.masks.tolist(), m.masses.tolist())))  # raised MassError before
+        assert rebuilt.isclose(m)
+        exact_twin = ebf.gbt(F, *[[Fr(x) for x in a] for a in args])  # the same numbers, exactly
+        assert m.isclose(exact_twin.to_float(), atol=1e-15)
+        for prior in (MassFunction(F, {"ab": Fr(1, 2), "abc": Fr(1, 2)}), MassFunction(F, {"ab": 0.5, "abc": 0.5})):
+            for fn in (ebf.gbt_posterior, ebf.gbt_posterior_by_dempster):
+                post = fn(prior, *args)
+                assert not post.exact and post.masses.dtype == float
+                assert math.isclose(float(post.masses.sum()), 1.0, rel_tol=1e-12)
+    assert GBT(F, exact, exact).exact and ebf.gbt_posterior(MassFunction.vacuous(F), exact).exact  # all exact: exact
+
+
+@pytest.mark.parametrize("bad", [["0.5", "0.5", "0.5"], [True, False, True], np.ones((3, 1)) * 0.5, 0.5, None,
+                                 [None, 0.5, 0.5], np.array([0.5, 0.5, 1j]), "abc", {"a": 0.5, "b": 0.5, "c": "x"}])
+def test_likelihoods_that_are_not_real_numbers_are_refused(bad):
+    """Strings were read by float() ('0.5' -> 0.5), bools as 0/1 and a (3, 1) array was flattened."""
+    with pytest.raises(ebf.LikelihoodError):
+        ebf.gbt("abc", bad)
+    with pytest.raises(ebf.LikelihoodError):
+        ebf.likelihood_vector(Frame("abc"), bad)
+
+
+def test_log_q_of_exact_likelihoods_and_bad_flags():
+    """log_q raised TypeError for exact likelihoods; now it is the float log of the exact q, even where
+    float(q) underflows."""
+    F = Frame("ab")
+    tiny = Fr(1, 10 ** 400)
+    g = GBT(F, [tiny, Fr(1, 2)])
+    inv_eta = 1 - (1 - tiny) * Fr(1, 2)
+    want = -400 * math.log(10) - math.log(float(inv_eta))
+    assert math.isclose(g.log_q("a"), want, rel_tol=1e-12)
+    assert g.log_q("") == 0.0 and GBT(F, [Fr(0), Fr(1, 2)]).log_q("a") == -math.inf
+    assert math.isclose(GBT(F, [Fr(1, 3), Fr(1, 2)]).log_q("ab"), math.log(GBT(F, [Fr(1, 3), Fr(1, 2)]).q("ab")))
+    with pytest.raises(ebf.OptionError, match="normalize"):
+        GBT(F, [0.5, 0.5], normalize="yes")
+    with pytest.raises(ebf.ShapeError, match="last dimension"):
+        GBT(F, [0.5, 0.5]).pl(np.array(True))
+
+
+def test_subnormal_likelihoods_do_not_overflow_eta():
+    """With l = 1e-320, 1/η = 1e-320 and η = inf: pl was inf and m NaN; the queries now divide by 1/η."""
+    g = GBT(Frame("a"), [1e-320])
+    assert g.pl("a") == 1.0 and g.m("a") == 1.0 and g.q("a") == 1.0 and g.bel("a") == 1.0
+    with pytest.raises(ebf.AccuracyError, match="overflows"):
+        g.eta
+    g2 = GBT(Frame("ab"), [1e-320, 0.0])
+    assert g2.pl("a") == 1.0 and g2.pl("b") == 0.0 and g2.bel("b") == 0.0
+
+
+def test_posterior_underflow_is_an_accuracy_error_not_total_conflict():
+    """Prior mass 1e-300 on {a} and l(a) = 1e-300: the product underflows, but the observation is possible
+    (exactly, the posterior is m({a}) = 1). It used to be reported as total conflict."""
+    F = Frame("abc")
+    prior = MassFunction(F, {"a": 1e-300, "bc": 1 - 1e-300})
+    with pytest.raises(ebf.AccuracyError, match="exact inputs"):
+        ebf.gbt_posterior(prior, [1e-300, 0, 0])
+    exact = ebf.gbt_posterior(prior.to_exact(), [Fr(1, 10 ** 300), 0, 0])  # the suggested fix
+    assert exact == MassFunction(F, {"a": 1})
+    with pytest.raises(TotalConflictError):  # a real total conflict is still one
+        ebf.gbt_posterior(MassFunction(F, {"bc": 1.0}), [1e-300, 0, 0])
+    with pytest.raises(ebf.MassError, match="prior must be"):
+        ebf.gbt_posterior(None, [0.5, 0.5, 0.5])

@@ -45,6 +45,23 @@ def test_discount_by_hand_and_float_rate():
 
 # -- Euclidean distance ----------------------------------------------------------------------------------
 
+
+@pytest.mark.parametrize("rate", ["0.5", 0.5j, np.array([0.5, 0.2]), None, float("inf"), np.bool_(True)])
+def test_discount_rejects_rates_that_are_not_real_numbers(rate):
+    """Strings and complex numbers raised TypeError, arrays a numpy ValueError."""
+    with pytest.raises(ebf.MassError, match="discount rate"):
+        ebf.discount(MassFunction.vacuous("ab"), rate)
+
+
+def test_discount_and_distance_reject_non_mass_functions():
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
+        ebf.discount(None, 0.5)
+    with pytest.raises(ebf.MassError, match="m2 must be an ebf.MassFunction"):
+        ebf.euclidean_distance(MassFunction.vacuous("ab"), None)
+    m = MassFunction("ab", {"a": Fr(1, 2), "ab": Fr(1, 2)})
+    assert ebf.discount(m, np.int64(1)) == MassFunction.vacuous("ab")  # numpy integers are exact rates
+
+
 @settings(max_examples=40)
 @given(mass_function_lists(3))
 def test_euclidean_distance_is_a_metric_on_mass_vectors(ms):

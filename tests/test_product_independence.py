@@ -215,3 +215,43 @@ def test_product_frame_beyond_63_elements():
     assert ebf.is_non_interactive(joint)
     assert joint[ebf.rectangle(P, ([0, 7], [8]))] == Fr(1, 6)
     assert ebf.pignistic(joint)[(7, 8)] == Fr(11, 36)
+
+
+# -- bad input (issue 11) ---------------------------------------------------------------------------------
+
+def test_bad_axes_subsets_and_arguments_raise_ebf_errors():
+    """Each once escaped as TypeError/IndexError/AttributeError, or (axes=True) was read as axis 1."""
+    P = ebf.product_frame("ab", "xy")
+    m = ebf.vacuous_extension(MassFunction("ab", {"a": Fr(1, 2), "ab": Fr(1, 2)}), P, 0)
+    for axes in ("0", 0.5, True, [0, True], None, [0, 7]):
+        with pytest.raises(ebf.FrameError, match="distinct factor indices"):
+            ebf.marginalize(m, axes)
+    with pytest.raises(ebf.SubsetError, match="one subset per factor"):
+        ebf.rectangle(P, 5)
+    with pytest.raises(ebf.SubsetError, match="one subset per factor"):
+        ebf.rectangle(P, "ax")  # a string is not a list of subsets
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
+        ebf.marginalize(None, 0)
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
+        ebf.vacuous_extension({"a": 1}, P, 0)
+    with pytest.raises(ebf.FrameError, match="y must be a factor index"):
+        ebf.is_irrelevant(m, 0, 5)
+    with pytest.raises(ebf.FrameError, match="x must be a factor index"):
+        ebf.is_irrelevant(m, True, 1)
+    for check in (ebf.is_irrelevant, ebf.is_non_interactive, ebf.is_cognitively_independent):
+        with pytest.raises(ebf.MassError):
+            check(None)
+        with pytest.raises(ebf.EBFError, match="atol"):
+            check(m, atol=float("nan"))  # NaN made every comparison False: "not independent"
+        with pytest.raises(ebf.EBFError, match="atol"):
+            check(m, atol="x")
+    with pytest.raises(ebf.FrameError, match="given must be a factor index"):
+        ebf.is_conditionally_non_interactive(ebf.vacuous_extension(MassFunction.vacuous("ab"),
+                                                                   ebf.product_frame("ab", "x", "uv"), 0), given=3)
+
+
+def test_independence_checks_refuse_factors_too_large_to_enumerate():
+    P = ebf.product_frame(Frame(range(17)), "xy")
+    m = MassFunction.vacuous(P)
+    with pytest.raises(ebf.FrameTooLargeError, match="17 elements"):
+        ebf.is_cognitively_independent(m)

@@ -46,12 +46,19 @@ def test_executor_is_left_open_and_errors_propagate():
     (dict(fn=_one_run, runs=[], executor=object()), "Executor"),
 ])
 def test_bad_arguments(kwargs, match):
-    with pytest.raises(ebf.EBFError, match=match):
+    with pytest.raises(ebf.OptionError, match=match):
         ebf.run_repetitions(**kwargs)
 
 
+@pytest.mark.parametrize("runs", [5, [5], "ab", [(1,), None]])
+def test_runs_that_are_not_argument_tuples_raise_shape_error(runs):
+    """Once a bare TypeError from tuple(5) inside the list comprehension."""
+    with pytest.raises(ebf.ShapeError, match="runs"):
+        ebf.run_repetitions(pow, runs, workers=1)
+
+
 def test_executor_and_workers_are_exclusive():
-    with ThreadPoolExecutor(1) as pool, pytest.raises(ebf.EBFError, match="not both"):
+    with ThreadPoolExecutor(1) as pool, pytest.raises(ebf.OptionError, match="not both"):
         ebf.run_repetitions(_one_run, RUNS, pool, workers=2)
 
 
