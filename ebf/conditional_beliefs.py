@@ -42,7 +42,7 @@ def _select(models: Mapping[Hashable, MassFunction], given: Iterable[Hashable] |
         raise SubsetError(f"given must be one element of Ω (a key of models) or an iterable of them, got {given!r}")
     if not keys:
         raise SubsetError("the conditioning set A ⊆ Ω must be non-empty (Eq. 2.59 has A ≠ ∅)")
-    missing = [k for k in keys if k not in models]
+    missing = [k for k in keys if not _is_key(models, k)]  # an unhashable key is missing, not a TypeError
     if missing:
         raise SubsetError(f"no conditional model for {missing[0]!r}; the models are given for {list(models)[:12]}")
     chosen = [require_mass_function(models[k], f"models[{k!r}]") for k in dict.fromkeys(keys)]

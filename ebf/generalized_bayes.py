@@ -226,6 +226,15 @@ class GBT:
             return subset
         return masks_to_bool([self.frame.mask(subset)], self.frame.n)[0]
 
+    @staticmethod
+    def _each(query: Any, X: np.ndarray) -> np.ndarray:
+        """An exact query over a boolean array (..., n) of sets, one set at a time (object array of Fractions)."""
+        rows = X.reshape(-1, X.shape[-1])
+        out = np.empty(len(rows), dtype=object)
+        for k, row in enumerate(rows):
+            out[k] = query(row)
+        return out.reshape(X.shape[:-1])
+
     def _out(self, value: Any, subset: Any) -> Any:
         if isinstance(subset, np.ndarray) and subset.dtype == bool:
             return value
@@ -246,6 +255,8 @@ class GBT:
             Natural logarithm of q[Y](X) (a float also for exact likelihoods: logs are not rational).
         """
         X = self._sel(subset)
+        if self.exact and X.ndim > 1:
+            return self._each(self.log_q, X)
         if self.exact:
             if not X.any():
                 return 0.0
@@ -271,6 +282,8 @@ class GBT:
         Fraction, float or numpy.ndarray
         """
         X = self._sel(subset)
+        if self.exact and X.ndim > 1:
+            return self._each(self.q, X)
         if self.exact:
             return _prod(l for l, s in zip(self.likelihoods, X) if s) / self._inv_eta() if X.any() else Fraction(1)
         return self._out(np.exp(self.log_q(X)), subset)
@@ -288,6 +301,8 @@ class GBT:
         Fraction, float or numpy.ndarray
         """
         X = self._sel(subset)
+        if self.exact and X.ndim > 1:
+            return self._each(self.m, X)
         if self.exact:
             if self.normalize and not X.any():
                 return Fraction(0)
@@ -312,6 +327,8 @@ class GBT:
         Fraction, float or numpy.ndarray
         """
         X = self._sel(subset)
+        if self.exact and X.ndim > 1:
+            return self._each(self.pl, X)
         if self.exact:
             return (1 - _prod(1 - l for l, s in zip(self.likelihoods, X) if s)) / self._inv_eta()
         value = -np.expm1(np.where(X, self._log_1ml, 0.0).sum(axis=-1)) / self._inv_eta()
@@ -330,6 +347,8 @@ class GBT:
         Fraction, float or numpy.ndarray
         """
         X = self._sel(subset)
+        if self.exact and X.ndim > 1:
+            return self._each(self.bel, X)
         if self.exact:
             outside = _prod(1 - l for l, s in zip(self.likelihoods, X) if not s)
             return (outside - self._none) / self._inv_eta()

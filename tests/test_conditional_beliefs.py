@@ -95,6 +95,8 @@ def test_set_conditional_bad_input_raises_ebf_errors():
     F = Frame("xy")
     with pytest.raises(ebf.SubsetError, match="given must be one element"):
         ebf.set_conditional({"u": MassFunction.vacuous(F)}, 5)
+    with pytest.raises(ebf.SubsetError, match="no conditional model"):  # found by the fuzz suite: was TypeError
+        ebf.set_conditional({"u": MassFunction.vacuous(F)}, [np.array([0.5])])
     with pytest.raises(ebf.MassError, match=r"models\['u'\] must be an ebf.MassFunction"):
         ebf.set_conditional({"u": 3}, "u")
     with pytest.raises(ebf.MassError, match="m1 must be"):

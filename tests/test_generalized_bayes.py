@@ -345,3 +345,13 @@ def test_posterior_underflow_is_an_accuracy_error_not_total_conflict():
         ebf.gbt_posterior(MassFunction(F, {"bc": 1.0}), [1e-300, 0, 0])
     with pytest.raises(ebf.MassError, match="prior must be"):
         ebf.gbt_posterior(None, [0.5, 0.5, 0.5])
+
+
+def test_exact_vectorised_queries():
+    """Found by the fuzz suite: a boolean (k, n) array of sets on an exact GBT raised numpy's ValueError."""
+    g = GBT(Frame("abc"), [Fr(1, 2), Fr(1, 3), 1])
+    sets = np.array([[True, False, False], [True, True, False], [False, False, False]])
+    for name in ("bel", "pl", "q", "m"):
+        values = getattr(g, name)(sets)
+        assert values.dtype == object and list(values) == [getattr(g, name)(X) for X in ("a", "ab", "")]
+    assert np.allclose(g.log_q(sets)[:2].astype(float), [math.log(g.q("a")), math.log(g.q("ab"))])
