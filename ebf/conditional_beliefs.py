@@ -36,10 +36,11 @@ def _select(models: Mapping[Hashable, MassFunction], given: Iterable[Hashable] |
     # a key of models is one element; otherwise an iterable of keys (a str: its characters)
     if _is_key(models, given):
         keys = [given]
-    elif isinstance(given, Iterable):
-        keys = list(given)
     else:
-        raise SubsetError(f"given must be one element of Ω (a key of models) or an iterable of them, got {given!r}")
+        try:
+            keys = list(given)
+        except TypeError:  # not iterable (a number, a 0-d array, None, ...)
+            raise SubsetError(f"given must be one element of Ω (a key of models) or an iterable of them, got {given!r}") from None
     if not keys:
         raise SubsetError("the conditioning set A ⊆ Ω must be non-empty (Eq. 2.59 has A ≠ ∅)")
     missing = [k for k in keys if not _is_key(models, k)]  # an unhashable key is missing, not a TypeError

@@ -143,7 +143,10 @@ def expected_value(m: MassFunction, values: Values) -> Any:
     else:
         if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)):
             raise ShapeError(f"values must be a mapping or a sequence of {m.frame.n} numbers, got {type(values).__name__}")
-        vec = list(values)
+        try:
+            vec = list(values)
+        except TypeError:  # a 0-d array
+            raise ShapeError(f"values must be a sequence of {m.frame.n} numbers, got {values!r}") from None
         if len(vec) != m.frame.n:
             raise ShapeError(f"expected {m.frame.n} values in frame order, got {len(vec)}")
     if m.exact and all(_is_exact_value(v) for v in vec):

@@ -68,9 +68,12 @@ class ProductFrame(Frame):
         elif isinstance(axes, (str, bytes)) or not isinstance(axes, Iterable):
             raise bad
         else:
-            ax = tuple(axes)
-        if not ax or len(set(ax)) != len(ax) or any(
-                isinstance(a, (bool, np.bool_)) or not isinstance(a, (int, np.integer)) or not 0 <= a < k for a in ax):
+            try:
+                ax = tuple(axes)
+            except TypeError:  # e.g. a 0-d array
+                raise bad from None
+        if not ax or any(isinstance(a, (bool, np.bool_)) or not isinstance(a, (int, np.integer)) or not 0 <= a < k
+                         for a in ax) or len(set(ax)) != len(ax):
             raise bad
         return tuple(sorted(int(a) for a in ax))
 

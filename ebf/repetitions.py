@@ -39,11 +39,18 @@ def default_workers() -> int:
 def _argument_tuples(runs: Any) -> list[tuple]:
     if isinstance(runs, (str, bytes)) or not isinstance(runs, Iterable):
         raise ShapeError(f"runs must be an iterable of argument tuples, one per run, got {type(runs).__name__}")
+    try:
+        runs = list(runs)
+    except TypeError:  # a 0-d array
+        raise ShapeError(f"runs must be an iterable of argument tuples, one per run, got {runs!r}") from None
     out = []
     for i, r in enumerate(runs):
-        if isinstance(r, (str, bytes)) or not isinstance(r, Iterable):
-            raise ShapeError(f"runs[{i}] must be a tuple of fn's arguments (e.g. (seed,)), got {r!r}")
-        out.append(tuple(r))
+        try:
+            if isinstance(r, (str, bytes)):
+                raise TypeError
+            out.append(tuple(r))
+        except TypeError:
+            raise ShapeError(f"runs[{i}] must be a tuple of fn's arguments (e.g. (seed,)), got {r!r}") from None
     return out
 
 

@@ -214,3 +214,21 @@ def test_big_frame_by_hand():
     B = ebf.sample_focal_sets(m, 200, np.random.default_rng(0))
     assert B.shape == (200, 70) and set(map(int, ebf.bool_to_masks(B))) <= {int(x) for x in m.masks}
     assert ebf.discount(m, Fr(1, 2))[G.full] == Fr(3, 4)
+
+
+def test_zero_dimensional_and_unhashable_arrays_are_refused_cleanly():
+    """Found by the long fuzz profile: a 0-d array passes isinstance(x, Iterable) but cannot be iterated,
+    and an array inside axes made set() raise TypeError."""
+    F = Frame("abc")
+    m = MassFunction(F, {"a": 0.5, "abc": 0.5})
+    P = ebf.product_frame("ab", "xy")
+    with pytest.raises(ebf.FrameError):
+        ebf.marginalize(MassFunction.vacuous(P), np.array([[0.5, 0.5]]))
+    with pytest.raises(ebf.FrameError):
+        ebf.marginalize(MassFunction.vacuous(P), np.array(1.0))
+    with pytest.raises(ebf.SubsetError):
+        ebf.set_conditional({"u": m}, np.array(True))
+    with pytest.raises(ebf.ShapeError):
+        ebf.expected_value(m, np.array(True))
+    with pytest.raises(ebf.ShapeError):
+        ebf.run_repetitions(pow, np.array(True), workers=1)
