@@ -46,11 +46,12 @@ def _argument_tuples(runs: Any) -> list[tuple]:
     out = []
     for i, r in enumerate(runs):
         try:
-            if isinstance(r, (str, bytes)):
-                raise TypeError
-            out.append(tuple(r))
+            args = None if isinstance(r, (str, bytes)) else tuple(r)  # a string is one argument, not a tuple
         except TypeError:
-            raise ShapeError(f"runs[{i}] must be a tuple of fn's arguments (e.g. (seed,)), got {r!r}") from None
+            args = None
+        if args is None:
+            raise ShapeError(f"runs[{i}] must be a tuple of fn's arguments (e.g. (seed,)), got {r!r}")
+        out.append(args)
     return out
 
 
