@@ -25,7 +25,8 @@ __all__ = [
     "is_cognitively_independent", "is_conditionally_cognitively_independent",
 ]
 
-#: the checks enumerate the subsets of each factor; beyond this many elements per factor they refuse
+#: the checks enumerate subsets of the factors (pairs X ⊆ Θ_X, Y ⊆ Θ_Y for Eq. 2.68): they refuse product
+#: frames whose factors have more than this many elements in total (2^16 pairs)
 MAX_FACTOR_SIZE = 16
 
 
@@ -34,14 +35,18 @@ def _close(a: MassFunction, b: MassFunction, atol: float) -> bool:
 
 
 def _joint(m: Any, atol: Any) -> tuple[ProductFrame, float]:
-    """Check the joint mass function and the tolerance; refuse factors too large to enumerate."""
+    """Check the joint mass function and the tolerance."""
     P = as_product_frame(require_mass_function(m).frame)
-    tol = check_real(atol, "atol", low=0)
-    big = max(P.shape)
-    if big > MAX_FACTOR_SIZE:
-        raise FrameTooLargeError(f"the independence checks enumerate the 2^{big} subsets of a factor of {big} elements "
-                                 f"(limit {MAX_FACTOR_SIZE} elements per factor)")
-    return P, tol
+    return P, check_real(atol, "atol", low=0)
+
+
+def _enumerable(sizes: tuple[int, ...], what: str) -> None:
+    """Refuse to enumerate the 2^(sum of sizes) subsets of factors that are too large for it."""
+    size = sum(sizes)
+    if size > MAX_FACTOR_SIZE:
+        raise FrameTooLargeError(f"{what} enumerates subsets of the factors, 2^{size} of them for factors of "
+                                 f"{' + '.join(map(str, sizes))} = {size} elements (limit {MAX_FACTOR_SIZE} elements); "
+                                 "it is meant for small, teaching-scale frames")
 
 
 def _factor(P: ProductFrame, x: Any, name: str) -> int:
@@ -77,14 +82,15 @@ def is_irrelevant(m: MassFunction, x: int = 0, y: int = 1, atol: float = 1e-12) 
     FrameError
         If ``x`` or ``y`` is not a factor index, or they are equal.
     FrameTooLargeError
-        If a factor has more than ``MAX_FACTOR_SIZE`` elements.
+        If Θ_Y has more than ``MAX_FACTOR_SIZE`` elements (2^|Θ_Y| conditionings).
     """
     P, atol = _joint(m, atol)
     x, y = _factor(P, x, "x"), _factor(P, y, "y")
     if x == y:
         raise FrameError("the two variables must be different factors of the product frame")
-    base = marginalize(m, x)
     fy = P.factors[y]
+    _enumerable((fy.n,), "the irrelevance check (Eq. 2.65)")
+    base = marginalize(m, x)
     for Y in range(1, 1 << fy.n):
         c = cylinder(P, y, Y)
         if m.pl(c) == 0:
@@ -120,8 +126,6 @@ def is_non_interactive(m: MassFunction, atol: float = 1e-12) -> bool:
         If ``m`` is not a MassFunction.
     FrameMismatchError
         If ``m`` is not on a product frame.
-    FrameTooLargeError
-        If a factor has more than ``MAX_FACTOR_SIZE`` elements.
     TotalConflictError
         If ``m`` is all on ∅ (its marginals then have nothing to combine).
     """
@@ -167,8 +171,6 @@ def is_conditionally_non_interactive(m: MassFunction, given: int = 2, atol: floa
         If ``m`` is not on a product frame.
     FrameError
         If the product does not have three factors, or ``given`` is not a factor index.
-    FrameTooLargeError
-        If a factor has more than ``MAX_FACTOR_SIZE`` elements.
     """
     _, atol = _joint(m, atol)
     return all(is_non_interactive(mz, atol) for mz in _given(m, given))
@@ -179,6 +181,7 @@ def _cognitive(m: MassFunction, atol: float) -> bool:
     if len(P.factors) != 2:
         raise FrameError("cognitive independence is checked on a product of two frames")
     fx, fy = P.factors
+    _enumerable(P.shape, "the cognitive independence check (Eq. 2.68)")
     mx, my = marginalize(m, 0), marginalize(m, 1)
     for X, Y in _iproduct(range(1 << fx.n), range(1 << fy.n)):
         joint = m.pl(rectangle(P, (X, Y)))
@@ -211,7 +214,7 @@ def is_cognitively_independent(m: MassFunction, atol: float = 1e-12) -> bool:
     FrameError
         If the product does not have two factors.
     FrameTooLargeError
-        If a factor has more than ``MAX_FACTOR_SIZE`` elements.
+        If |Θ_X| + |Θ_Y| > ``MAX_FACTOR_SIZE`` (2^(|Θ_X|+|Θ_Y|) pairs of sets).
     """
     _, atol = _joint(m, atol)
     return _cognitive(m, atol)
@@ -242,7 +245,7 @@ def is_conditionally_cognitively_independent(m: MassFunction, given: int = 2, at
     FrameError
         If the product does not have three factors, or ``given`` is not a factor index.
     FrameTooLargeError
-        If a factor has more than ``MAX_FACTOR_SIZE`` elements.
+        If |Θ_X| + |Θ_Y| > ``MAX_FACTOR_SIZE``.
     """
     _, atol = _joint(m, atol)
     return all(_cognitive(mz, atol) for mz in _given(m, given))

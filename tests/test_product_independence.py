@@ -253,5 +253,11 @@ def test_bad_axes_subsets_and_arguments_raise_ebf_errors():
 def test_independence_checks_refuse_factors_too_large_to_enumerate():
     P = ebf.product_frame(Frame(range(17)), "xy")
     m = MassFunction.vacuous(P)
-    with pytest.raises(ebf.FrameTooLargeError, match="17 elements"):
+    with pytest.raises(ebf.FrameTooLargeError, match="17 \\+ 2 = 19 elements"):
         ebf.is_cognitively_independent(m)
+    with pytest.raises(ebf.FrameTooLargeError, match="2\\^17"):
+        ebf.is_irrelevant(m, 1, 0)
+    assert ebf.is_irrelevant(m, 0, 1) and ebf.is_non_interactive(m)  # these need only 2^2 sets, or none
+    P = ebf.product_frame(Frame(range(9)), Frame("abcdefghk"))  # 2^18 pairs (X, Y) for Eq. 2.68: refused, no hang
+    with pytest.raises(ebf.FrameTooLargeError, match="limit 16"):
+        ebf.is_cognitively_independent(MassFunction.vacuous(P))
