@@ -254,6 +254,8 @@ def cylinder(frame: ProductFrame, axis: int, subset: SubsetLike) -> int:
         If ``subset`` is not a subset of factor ``axis``.
     """
     P = as_product_frame(frame)
+    if isinstance(axis, (bool, np.bool_)) or not isinstance(axis, (int, np.integer)):
+        raise FrameError(f"axis must be one factor index in 0..{len(P.factors) - 1}, got {axis!r}")
     (a,) = P._axes(axis)
     factor = P.factors[a]
     sel = masks_to_bool([factor.mask(subset)], factor.n)[0]

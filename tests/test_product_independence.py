@@ -226,6 +226,9 @@ def test_bad_axes_subsets_and_arguments_raise_ebf_errors():
     for axes in ("0", 0.5, True, [0, True], None, [0, 7]):
         with pytest.raises(ebf.FrameError, match="distinct factor indices"):
             ebf.marginalize(m, axes)
+    for axis in ([0, 1], [0], 0.0, True):  # [0, 1] escaped as "ValueError: too many values to unpack"
+        with pytest.raises(ebf.FrameError, match="one factor index"):
+            ebf.cylinder(P, axis, "a")
     with pytest.raises(ebf.SubsetError, match="one subset per factor"):
         ebf.rectangle(P, 5)
     with pytest.raises(ebf.SubsetError, match="one subset per factor"):

@@ -15,11 +15,11 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, strategies as st
+from hypothesis import given, settings, strategies as st
 
 import ebf
 from ebf import Frame, MassFunction
-from conftest import assert_no_nan, call_rejecting, fuzz
+from conftest import FUZZ_EXAMPLES, assert_no_nan, call_rejecting, fuzz
 from strategies import NORMALIZED_KINDS, frames, mass_functions, product_frames
 
 COVERS = {
@@ -44,6 +44,7 @@ TOL = 1e-9
 garbage = st.one_of(
     st.none(), st.booleans(), st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=3),
     st.complex_numbers(max_magnitude=2), st.integers(-10**20, 10**20), st.lists(st.floats(allow_nan=True), max_size=4),
+    st.lists(st.integers(-2, 4), max_size=4),
     st.sampled_from([np.array([np.nan]), np.array([[0.5, 0.5]]), np.array(True), {"a": 1}, object(), (), [], 1e-300,
                      -1e-300, 1e308, float("nan")]),
 )
@@ -294,6 +295,27 @@ def test_gbt_identities_with_extreme_likelihoods(F, data):
             assert list(values) == one_by_one
         else:
             assert np.allclose(np.asarray(values, dtype=float), np.asarray(one_by_one, dtype=float), rtol=1e-9, atol=1e-12)
+
+
+BIG = Frame(range(40_000))
+
+
+@settings(fuzz, max_examples=max(5, FUZZ_EXAMPLES // 5))  # each example is a 40 000-element frame
+@given(st.integers(0, 2**32 - 1), st.sampled_from([1e-300, 0.0, 1.0, 0.5]))
+def test_gbt_queries_on_a_frame_of_40000_elements(seed, special):
+    """Set queries of the GBT on |Θ| = 40 000 (log space): no NaN, bel ≤ pl, pl(Θ) = bel(Θ) = 1 (Eq. 2.71–2.74)."""
+    rng = np.random.default_rng(seed)
+    lik = rng.uniform(0, 1e-3, size=BIG.n) * rng.integers(0, 2, size=BIG.n)
+    lik[rng.integers(0, BIG.n, size=50)] = special
+    if not lik.any():
+        lik[0] = 0.5
+    g = ebf.GBT(BIG, lik)
+    sets = rng.random((4, BIG.n)) < rng.uniform(0, 1, size=(4, 1))
+    bel, pl, q = g.bel(sets), g.pl(sets), g.q(sets)
+    assert_no_nan([bel, pl, q, g.log_q(sets), g.m(sets)])
+    assert np.all(bel <= pl + 1e-12) and np.all((0 <= bel) & (pl <= 1))
+    full = np.ones((1, BIG.n), dtype=bool)
+    assert math.isclose(g.pl(full)[0], 1.0, rel_tol=1e-12) and math.isclose(g.bel(full)[0], 1.0, rel_tol=1e-12)
 
 
 @fuzz
