@@ -1,0 +1,231 @@
+"""Adapter for PyDS (py-dempster-shafer 0.7, ``import pyds``), T. Reineking's library (thesis App. B).
+
+A PyDS mass function is a dict ``{frozenset: float}``; its frame is the union of the stored
+hypotheses (not given explicitly: the adapter stores Θ with mass 0), every value a float (``math.fsum`` sums). Flatly
+contradicting sources give an empty mass function (documented), which this adapter reports
+as "undefined". Monte-Carlo variants use PyDS's own ``random``-module sampling, seeded here.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pyds
+from pyds import MassFunction
+
+import common as c
+
+LIBRARY = "pyds"
+DISTRIBUTION = "py-dempster-shafer"
+EXACT = False
+TOLERANCE = 1e-9
+MC_SAMPLES = 20000
+
+
+def _mf(m: dict, frame: str | None = None) -> MassFunction:
+    """A PyDS mass function. PyDS takes the frame to be the union of the stored hypotheses; where the
+    frame matters (w, the cautious rule) ``frame`` is given and Θ is stored with mass 0 (zero masses
+    are allowed and change no sum)."""
+    out = MassFunction({A: float(v) for A, v in m.items()})
+    if frame is not None:
+        out[frozenset(frame)] += 0.0
+    return out
+
+
+def _inputs(case, with_frame: bool = False):
+    return [_mf(m, case["frame"] if with_frame else None) for m in c.mass_inputs(case)]
+
+
+def _out(case, m) -> dict:
+    return c.as_json_mass(case["frame"], dict(m.items()))
+
+
+def _defined(m: MassFunction) -> MassFunction:
+    if len(m) == 0:
+        raise c.Undefined("PyDS returned an empty mass function (its documented result for flat contradiction)")
+    return m
+
+
+def _rep(method):
+    def run(case):
+        m = _mf(c.mass(case))
+        return c.representation(case, lambda A: getattr(m, method)(A))
+    return run
+
+
+def _w(case):
+    m = _mf(c.mass(case), case["frame"])
+    w = m.weight_function()
+    return {c.key(case["frame"], A): v for A, v in w.items()}
+
+
+def _from(method, rep):
+    def run(case):
+        f = {A: float(v) for A, v in c.set_function(case, rep).items()}
+        return _out(case, getattr(MassFunction, method)(f))
+    return run
+
+
+def _combine(normalization, sample_count=None, importance_sampling=False):
+    def run(case):
+        ms = _inputs(case)
+        random.seed(2014)
+        out = ms[0].combine_conjunctive(ms[1:], normalization=normalization, sample_count=sample_count,
+                                        importance_sampling=importance_sampling)
+        if normalization:
+            _defined(out)
+        result = _out(case, out)
+        return c.Sampled(result, _effective(case, sample_count, normalization, importance_sampling)) if sample_count else result
+    return run
+
+
+def _effective(case, n, normalization, importance_sampling):
+    """Samples behind a normalized direct-sampling estimate: those not lost to conflict, n·(1 - K)."""
+    if not normalization or importance_sampling:
+        return n
+    ms = c.mass_inputs(case)
+    conj = c.fold(lambda a, b: {A: sum((x * y for B, x in a.items() for C, y in b.items() if B & C == A), 0)
+                                for A in {B & C for B in a for C in b}}, ms)
+    return max(1, int(n * (1 - float(conj.get(frozenset(), 0)))))
+
+
+def _disjunctive(sample_count=None):
+    def run(case):
+        ms = _inputs(case)
+        random.seed(2014)
+        out = _out(case, ms[0].combine_disjunctive(ms[1:], sample_count=sample_count))
+        return c.Sampled(out, sample_count) if sample_count else out
+    return run
+
+
+def _cautious(case):
+    ms = _inputs(case, with_frame=True)
+    return _out(case, c.fold(lambda a, b: a.combine_cautious(b), ms))
+
+
+def _weight_of_conflict(case):
+    ms = _inputs(case)
+    return ms[0].conflict(ms[1:])
+
+
+def _condition(case):
+    m = _mf(c.mass(case))
+    p = case["params"]
+    out = m.condition(c.subset(p["given"]), normalization=p["normalize"])
+    if p["normalize"]:
+        _defined(out)
+    return _out(case, out)
+
+
+def _lik(case):
+    return [(x, float(v)) for x, v in c.multiply_likelihoods(c.likelihoods(case)).items()]
+
+
+def _gbt_mass(case, sample_count=None):
+    random.seed(2014)
+    m = MassFunction.gbt(_lik(case), normalization=case["params"]["normalize"], sample_count=sample_count)
+    if case["params"]["normalize"]:
+        _defined(m)
+    return m
+
+
+def _gbt_m(case):
+    return _out(case, _gbt_mass(case))
+
+
+def _gbt_m_mc(case):
+    return c.Sampled(_out(case, _gbt_mass(case, MC_SAMPLES)), MC_SAMPLES)
+
+
+def _gbt_rep(form):
+    def run(case):
+        m = _gbt_mass(case)
+        return c.representation(case, lambda A: getattr(m, form)(A))
+    return run
+
+
+def _gbt_per_set(form):
+    fn = getattr(pyds, f"gbt_{form}")
+
+    def run(case):
+        lik = _lik(case)
+        norm = case["params"]["normalize"]
+        if norm and all(v == 0 for _, v in lik):
+            raise c.NotApplicable("an impossible observation: the per-set functions divide by eta = 0")
+        return c.representation(case, lambda A: fn(A, lik, normalization=norm))
+    return run
+
+
+def _gbt_posterior(sample_count=None):
+    def run(case):
+        prior = _mf(c.mass(case, "prior"))
+        norm = case["params"]["normalize"]
+        random.seed(2014)
+        out = prior.combine_gbt(_lik(case), normalization=norm, sample_count=sample_count)
+        if norm:
+            _defined(out)
+        return _out(case, out)
+    return run
+
+
+def _pignistic(case):
+    m = _mf(c.mass(case))
+    p = _defined(m.pignistic())
+    return {x: p[frozenset(x)] for x in case["frame"]}
+
+
+def _hartley(case):
+    m = _mf(c.mass(case))
+    if c.mass(case).get(frozenset(), 0):
+        pass  # PyDS computes log(0) for m(∅) > 0: ValueError ("math domain error")
+    return m.hartley_measure()
+
+
+OPERATIONS = {
+    "m": _rep("__getitem__"),
+    "bel": _rep("bel"),
+    "pl": _rep("pl"),
+    "q": _rep("q"),
+    "w": _w,
+    "from_bel": _from("from_bel", "bel"),
+    "from_pl": _from("from_pl", "pl"),
+    "from_q": _from("from_q", "q"),
+    "conjunctive": _combine(False),
+    "conjunctive@monte-carlo": _combine(False, MC_SAMPLES),
+    "dempster": _combine(True),
+    "dempster@monte-carlo": _combine(True, MC_SAMPLES),
+    "dempster@importance-sampling": _combine(True, MC_SAMPLES, True),
+    "disjunctive": _disjunctive(),
+    "disjunctive@monte-carlo": _disjunctive(MC_SAMPLES),
+    "cautious": _cautious,
+    "weight_of_conflict": _weight_of_conflict,
+    "condition": _condition,
+    "gbt_m": _gbt_m,
+    "gbt_m@monte-carlo": _gbt_m_mc,
+    "gbt_bel": _gbt_rep("bel"),
+    "gbt_bel@per-set": _gbt_per_set("bel"),
+    "gbt_pl": _gbt_rep("pl"),
+    "gbt_pl@per-set": _gbt_per_set("pl"),
+    "gbt_q": _gbt_rep("q"),
+    "gbt_q@per-set": _gbt_per_set("q"),
+    "gbt_posterior": _gbt_posterior(),
+    "pignistic": _pignistic,
+    "generalized_hartley": _hartley,
+}
+
+NOTES = {
+    "m, bel, pl, q": "MassFunction(...)[A], .bel(A), .pl(A), .q(A) one set at a time",
+    "w": "MassFunction.weight_function()",
+    "from_bel/pl/q": "MassFunction.from_bel / from_pl / from_q on {frozenset: float} over all subsets",
+    "conjunctive, dempster": "combine_conjunctive(normalization=False/True); monte-carlo: sample_count=20000 "
+                             "(importance_sampling=False/True), compared within 6 binomial standard errors",
+    "disjunctive": "combine_disjunctive (monte-carlo: sample_count=20000)",
+    "cautious": "combine_cautious, folded over three inputs",
+    "weight_of_conflict": "conflict()",
+    "condition": "condition(A, normalization=...)",
+    "gbt_*": "MassFunction.gbt(likelihoods) and its .bel/.pl/.q; per-set: module functions gbt_bel/gbt_pl/gbt_q; "
+             "several observations enter as the product of their likelihoods",
+    "gbt_posterior": "prior.combine_gbt(likelihoods, normalization=...)",
+    "pignistic": "pignistic()",
+    "generalized_hartley": "hartley_measure()",
+}
