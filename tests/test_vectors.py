@@ -29,11 +29,16 @@ import pytest
 
 import ebf
 from ebf import MassFunction
+from ebf import learning
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "tests" / "vectors"
-TOPICS = ("representations", "conversions", "rules", "conditioning", "conditional", "gbt", "decision", "uncertainty")
+TOPICS = ("representations", "conversions", "rules", "conditioning", "conditional", "gbt", "decision", "uncertainty",
+          "learning")
 TOL = 1e-12
+#: looser tolerance where ebf's fast form is an LP or rounds: ebf.learning.mcd snaps its LP optimum to 12
+#: decimals (so equal possibility levels stay equal), which moves a mass by up to ~1e-12
+LOOSE = {"mcd": 1e-9, "mcd_approx": 1e-9, "belmax_ordered": 1e-9}
 
 
 def is_error(expected) -> bool:
@@ -127,6 +132,10 @@ def _likelihoods(case, exact):
     return [labelled(lik, exact) for lik in case["inputs"]["likelihoods"]]
 
 
+def _counts(case) -> list[int]:
+    return [case["inputs"]["counts"][x] for x in case["frame"]]
+
+
 def _gbt_form(form):
     def run(case, exact):
         frame, p = case["frame"], case["params"]
@@ -162,6 +171,12 @@ OPERATIONS = {
     "aggregate_uncertainty": lambda c, x: ebf.aggregate_uncertainty(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
     "aggregate_uncertainty_distribution": lambda c, x: ebf.aggregate_uncertainty_distribution(mass(c["frame"], c["inputs"]["m"], x)),
     "pignistic_entropy": lambda c, x: ebf.pignistic_entropy(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
+    "predict": lambda c, x: mass_result(ebf.predict_exact(mass(c["frame"], c["inputs"]["m"], x),
+                                                          {w: mass(c["frame"], o, x) for w, o in c["inputs"]["models"].items()})),
+    "idm": lambda c, x: mass_result(learning.idm(c["frame"], _counts(c), s=c["params"]["s"])),
+    "mcd": lambda c, x: mass_result(learning.mcd(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
+    "mcd_approx": lambda c, x: mass_result(learning.mcd_approx(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
+    "belmax_ordered": lambda c, x: mass_result(learning.belmax_ordered(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
 }
 
 
@@ -175,37 +190,49 @@ PRODUCT_FORMS = {
 
 # -- comparison -----------------------------------------------------------------------------------------------------
 
-def close(got, expected: float) -> bool:
-    return abs(float(got) - expected) <= TOL * max(1.0, abs(expected))
+def close(got, expected: float, tol: float = TOL) -> bool:
+    return abs(float(got) - expected) <= tol * max(1.0, abs(expected))
 
 
-def assert_value(got, expected, exact: bool, where: str) -> None:
+def assert_value(got, expected, exact: bool, where: str, tol: float = TOL) -> None:
     if isinstance(expected, float):  # a float quantity: within 1e-12 on both paths
         assert isinstance(got, float), f"{where}: expected a float, got {got!r}"
-        assert close(got, expected), f"{where}: got {got!r}, expected {expected!r}"
+        assert close(got, expected, tol), f"{where}: got {got!r}, expected {expected!r}"
     elif exact:
         assert isinstance(got, Fraction), f"{where}: the exact path returned {type(got).__name__} {got!r}, not a Fraction"
         assert got == Fraction(expected), f"{where}: got {got}, expected {expected}"
     else:
-        assert close(got, float(Fraction(expected))), f"{where}: got {float(got)!r}, expected {expected} = {float(Fraction(expected))!r}"
+        assert close(got, float(Fraction(expected)), tol), f"{where}: got {float(got)!r}, expected {expected} = {float(Fraction(expected))!r}"
 
 
-def assert_matches(got, expected, exact: bool, what: str = "result") -> None:
+def assert_matches(got, expected, exact: bool, what: str = "result", tol: float = TOL) -> None:
     if isinstance(expected, dict):
         assert isinstance(got, dict), f"{what}: expected an object, got {got!r}"
         # listed keys must match; a key missing on one side means 0 (mass functions list focal sets only)
         for key in sorted(set(got) | set(expected)):
             want = expected.get(key, "0")
             have = got.get(key, Fraction(0) if exact else 0.0)
-            assert_value(have, want, exact, f"{what}[{key!r}]")
+            assert_value(have, want, exact, f"{what}[{key!r}]", tol)
     else:
-        assert_value(got, expected, exact, what)
+        assert_value(got, expected, exact, what, tol)
+
+
+#: open defects of ebf that these vectors expose (strict: the test fails once the defect is fixed, so the
+#: entry is removed then). Issue 11: ebf.conflict computes -ln(1 - K) from the float conflict K, which
+#: cancels near total conflict (1 - K = 1e-12: off by 9e-5 nats; 1 - K = 2e-6: off by 3e-12 relative).
+KNOWN_EBF_DEFECTS = {
+    ("rules/weight_of_conflict/061", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 1e-12, 3 elements)",
+    ("rules/weight_of_conflict/062", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 2e-6)",
+    ("rules/weight_of_conflict/063", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 1e-12, 12 elements)",
+}
 
 
 @pytest.mark.parametrize("arithmetic", ["float", "exact"])
 @pytest.mark.parametrize("case", CASES, ids=[c["id"] for c in CASES])
-def test_vector(case, arithmetic):
+def test_vector(case, arithmetic, request):
     exact = arithmetic == "exact"
+    if (case["id"], arithmetic) in KNOWN_EBF_DEFECTS:
+        request.applymarker(pytest.mark.xfail(reason=KNOWN_EBF_DEFECTS[case["id"], arithmetic], strict=True))
     runs = [("public", OPERATIONS[case["operation"]])]
     if case["operation"] in PRODUCT_FORMS:
         runs.append(("product form", PRODUCT_FORMS[case["operation"]]))
@@ -215,7 +242,9 @@ def test_vector(case, arithmetic):
             with pytest.raises(getattr(ebf, expected["error"])):
                 run(case, exact)
         else:
-            assert_matches(run(case, exact), expected, exact, what=name)
+            op = case["operation"]
+            # the learned mass functions of MCD, MCD* and BelMax* are float results on both paths
+            assert_matches(run(case, exact), expected, exact and op not in LOOSE, what=name, tol=LOOSE.get(op, TOL))
 
 
 # -- the files themselves ---------------------------------------------------------------------------------------------
@@ -236,10 +265,13 @@ def test_file_format(topic):
     for case in doc["cases"]:
         assert set(case) == {"id", "operation", "frame", "inputs", "params", "expected"}, case["id"]
         frame = case["frame"]
-        assert 1 <= len(frame) <= 6 and frame == "abcdef"[:len(frame)], case["id"]
+        assert (1 <= len(frame) <= 6 or 10 <= len(frame) <= 12) and frame == "abcdefghijkl"[:len(frame)], case["id"]
         topic_, op, num = case["id"].split("/")
         assert topic_ == topic and op == case["operation"] and len(num) == 3 and num.isdigit()
         for name, value in case["inputs"].items():
+            if name == "counts":
+                assert list(value) == list(frame) and all(isinstance(k, int) and k >= 0 for k in value.values()), case["id"]
+                continue
             objs = value if isinstance(value, list) else list(value.values()) if name == "models" else [value]
             for obj in objs:
                 for key, text in obj.items():
@@ -273,7 +305,7 @@ def test_representation_objects_cover_every_subset():
 
 def test_vectors_cover_the_required_ground():
     """Frames of 1-6 elements, the special classes of input, and error cases in the rules."""
-    assert {len(c["frame"]) for c in CASES} == set(range(1, 7))
+    assert {len(c["frame"]) for c in CASES} == set(range(1, 7)) | {10, 11, 12}
     ms = [MassFunction(c["frame"], {k: Fraction(v) for k, v in c["inputs"]["m"].items()})
           for c in DOCS["representations"]["cases"]]
     assert any(not m.is_normalized for m in ms) and any(m.is_dogmatic for m in ms)

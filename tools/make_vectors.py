@@ -40,7 +40,7 @@ from ebf import MassFunction  # noqa: E402
 VECTORS = ROOT / "tests" / "vectors"
 FORMAT = "ebf-vectors/1"
 GENERATOR = "tools/make_vectors.py"
-LABELS = "abcdef"     # frames are prefixes of this, 1 to 6 elements
+LABELS = "abcdefghijkl"  # frames are prefixes of this: 1 to 6 elements, and a few of 10 to 12
 OMEGA = "uvwxyz"      # the conditioning frame Ω of the conditional topic
 REPRESENTATIONS = ("m", "b", "bel", "pl", "q", "w")
 
@@ -324,6 +324,11 @@ def representations(rng: np.random.Generator) -> list[dict]:
             for rep in REPRESENTATIONS:
                 expected = expect(lambda: all_subsets_json(frame, definitional[rep], skip_full=rep == "w"))
                 c.add(rep, frame, {"m": mass_json(m)}, expected)
+    m = random_mass(rng, 10, "unnormalized_nondogmatic")  # one frame of 10 elements: 1 024 subsets
+    frame = frame_of(m)
+    definitional = {"m": m.__getitem__, "b": m.b, "bel": m.bel, "pl": m.pl, "q": m.q, "w": m.w}
+    for rep in REPRESENTATIONS:
+        c.add(rep, frame, {"m": mass_json(m)}, expect(lambda: all_subsets_json(frame, definitional[rep], skip_full=rep == "w")))
     return c.cases
 
 
@@ -403,6 +408,14 @@ def rules(rng: np.random.Generator) -> list[dict]:
     for n in (2, 3, 4):  # three sources for the associative rules
         groups.append(tuple(random_mass(rng, n, k) for k in ("nondogmatic", "unnormalized_nondogmatic", "nondogmatic")))
     groups.append(tuple(random_mass(rng, 3, k) for k in ("generic", "dogmatic", "bayesian")))
+    # near-total conflict, 1 - K = 2 eps - eps^2 with eps = 1/2 * 10^-12 (and 10^-6): Dempster's rule is
+    # still defined, but 1 - K computed as 1 - sum of conflicting products cancels to nothing in floats
+    for n, eps in ((3, Fraction(1, 2 * 10**12)), (3, Fraction(1, 10**6)), (12, Fraction(1, 2 * 10**12))):
+        full = (1 << n) - 1
+        groups.append((make_mass(LABELS[:n], {1: 1 - eps, full: eps}), make_mass(LABELS[:n], {2: 1 - eps, full: eps})))
+    for n in (10, 11, 12):  # big frames, a handful of focal sets each
+        for k1, k2 in (("nondogmatic", "nondogmatic"), ("unnormalized_nondogmatic", "generic")):
+            groups.append((random_mass(rng, n, k1), random_mass(rng, n, k2)))
     for ms in groups:
         frame = frame_of(ms[0])
         inputs = {f"m{i + 1}": mass_json(m) for i, m in enumerate(ms)}
@@ -411,6 +424,8 @@ def rules(rng: np.random.Generator) -> list[dict]:
                 continue  # Yager's and Dubois-Prade's rules are not associative: binary cases only
             if op == "weight_of_conflict" and ebf.conjunctive_by_masses(*ms)[0] == 1:
                 continue  # Con = +inf has no JSON number; conflict_mass covers total conflict
+            if op == "cautious" and len(frame) > 6:
+                continue  # up to 2^n - 1 focal sets: too big for the files
             c.add(op, frame, inputs, expect(lambda: fn(*ms)), {"base": "e"} if op == "weight_of_conflict" else None)
     return c.cases
 
@@ -464,7 +479,28 @@ def conditional(rng: np.random.Generator) -> list[dict]:
                 params = {"omega": omega, "given": given, "subset": subset_str(frame, B)}
                 c.add("set_conditional_bel", frame, inputs, rational(res.bel(B)), params)  # bel (2.6) of (2.60)
                 c.add("set_conditional_pl", frame, inputs, rational(res.pl(B)), params)
+    # the evidential prediction (Eq. 3.6-3.7): m'(B) = sum over A of m(A) m[A](B), m[A] the disjunctive
+    # combination of the singleton transition models m[x], x in A (Eq. 2.60); Theta_t = Theta_{t-1}
+    for n in range(1, 6):
+        kinds = ["generic", "consonant", "bayesian", "nondogmatic"] if n > 1 else ["generic"]
+        for _ in range(2 if n <= 4 else 1):
+            frame = LABELS[:n]
+            models = {x: random_mass(rng, n, kinds[int(rng.integers(len(kinds)))]) for x in frame}
+            prior = random_mass(rng, n, kinds[int(rng.integers(len(kinds)))])
+            c.add("predict", frame, {"m": mass_json(prior), "models": {x: mass_json(m) for x, m in models.items()}},
+                  mass_json(_predict_by_masses(prior, models)))
     return c.cases
+
+
+def _predict_by_masses(prior: MassFunction, models: dict) -> MassFunction:
+    """Eq. (3.6) literally: sum over the prior's focal sets A of m(A) times m[A] of Eq. (2.60)."""
+    frame = frame_of(prior)
+    out: dict[int, Fraction] = defaultdict(Fraction)
+    for A, v in prior.to_dict().items():
+        given = subset_str(frame, A)
+        for B, w in ebf.set_conditional_by_masses(models, given).to_dict().items():
+            out[B] += v * w
+    return make_mass(frame, {B: w for B, w in out.items() if w})
 
 
 def _likelihoods_json(frame: str, lik: list[Fraction]) -> dict:
@@ -480,6 +516,8 @@ def gbt(rng: np.random.Generator) -> list[dict]:
     observations.append(("abc", [[Fraction(0)] * 3]))                                   # impossible observation
     observations.append(("abc", [[Fraction(1, 2), Fraction(0), Fraction(1, 3)], [Fraction(0), Fraction(1), Fraction(0)]]))  # jointly impossible
     observations.append(("abcd", [[Fraction(1)] * 4]))                                  # uninformative
+    observations.append(("abcd", [[Fraction(1), Fraction(0), Fraction(1, 2), Fraction(1)]]))  # 0/1 likelihoods mixed
+    observations.append(("abc", [[Fraction(0), Fraction(1), Fraction(0)]]))             # a certain observation
     for frame, liks in observations:
         inputs = {"likelihoods": [_likelihoods_json(frame, lik) for lik in liks]}
         for normalize in (True, False):
@@ -582,6 +620,135 @@ def uncertainty(rng: np.random.Generator) -> list[dict]:
     return c.cases
 
 
+# -- learning (Chapter 5): counts -> mass functions ---------------------------------------------------
+
+
+def _mp():
+    import mpmath
+
+    mpmath.mp.dps = 60
+    return mpmath
+
+
+def goodman_mp(counts: list[int], alpha: Fraction):
+    """Goodman's simultaneous intervals (Eq. 5.27-5.29) in 60-digit arithmetic, with a the chi-square(1)
+    quantile of order 1 - alpha/d = 2 erfinv(1 - alpha/d)^2 (Goodman 1965; ebf's quantile="goodman")."""
+    mp = _mp()
+    d, n = len(counts), sum(counts)
+    a = 2 * mp.erfinv(1 - mp.mpf(alpha.numerator) / alpha.denominator / d) ** 2
+    lo, up = [], []
+    for k in counts:
+        root = mp.sqrt(a * (a + 4 * mp.mpf(k) * (n - k) / n))
+        lo.append(min(max((a + 2 * k - root) / (2 * (n + a)), mp.mpf(0)), mp.mpf(1)))
+        up.append(min(max((a + 2 * k + root) / (2 * (n + a)), mp.mpf(0)), mp.mpf(1)))
+    return lo, up
+
+
+def consonant_json(frame: str, poss) -> dict:
+    """The consonant mass function of a possibility distribution (Eq. 2.24-2.26), floats: m(A_j) = pi_j - pi_(j+1)."""
+    mp = _mp()
+    order = sorted(range(len(frame)), key=lambda i: (-poss[i], i))
+    out, members = {}, ""
+    for j, i in enumerate(order):
+        members += frame[i]
+        nxt = poss[order[j + 1]] if j + 1 < len(order) else mp.mpf(0)
+        v = poss[i] - nxt
+        if v > mp.mpf(10) ** -40:
+            out["".join(x for x in frame if x in members)] = to_float17(Decimal(mp.nstr(v, 50)))
+    if poss[order[0]] < 1:
+        raise RuntimeError("generator bug: a possibility distribution of max < 1")
+    return out
+
+
+def mcd_possibility_mp(lo, up):
+    """poss*(x_i) = max over P in Goodman's box of sum_k min(P_i, P_k) (Eq. 5.40), in closed form.
+
+    For P_i = v the others must carry 1 - v inside their boxes; sum_k min(P_i, P_k) = 1 - E(v) with
+    E(v) the mass the others are forced to hold above v, E(v) = max(sum_k (l_k - v)^+,
+    1 - v - sum_k min(u_k, v)) (k != i). E decreases in v, so the optimum is v* = min(u_i, 1 - sum_k l_k)."""
+    mp = _mp()
+    d = len(lo)
+    poss = []
+    for i in range(d):
+        others = [k for k in range(d) if k != i]
+        v = min(up[i], 1 - sum((lo[k] for k in others), mp.mpf(0)))
+        forced = max(sum((max(lo[k] - v, mp.mpf(0)) for k in others), mp.mpf(0)),
+                     1 - v - sum((min(up[k], v) for k in others), mp.mpf(0)), mp.mpf(0))
+        poss.append(min(1 - forced, mp.mpf(1)))
+    return poss
+
+
+def belmax_ordered_json(frame: str, lo, up) -> dict | None:
+    """BelMax* on the ordered frame (Eq. 5.34-5.35) from P-(X_ik) = max(sum_i..k l, 1 - sum_outside u)."""
+    mp = _mp()
+    d = len(frame)
+
+    def P(i, k):
+        if i > k:
+            return mp.mpf(0)
+        inside = sum(lo[i:k + 1], mp.mpf(0))
+        outside = sum(up[:i], mp.mpf(0)) + sum(up[k + 1:], mp.mpf(0))
+        return min(max(inside, 1 - outside, mp.mpf(0)), mp.mpf(1))
+
+    out = {}
+    for i in range(d):
+        for k in range(i, d):
+            v = P(i, k) - P(i + 1, k) - P(i, k - 1) + P(i + 1, k - 1)
+            if v < -mp.mpf(10) ** -40:
+                return None  # not a belief function: leave the case out
+            if v > mp.mpf(10) ** -40:
+                out[frame[i:k + 1]] = to_float17(Decimal(mp.nstr(v, 50)))
+    return out
+
+
+def learning(rng: np.random.Generator) -> list[dict]:
+    c = Cases("learning")
+    samples = []
+    for d in (2, 3, 4, 5):
+        for _ in range(3):
+            samples.append([int(x) for x in rng.integers(0, 25, size=d)])
+    samples += [[0, 7, 3], [40, 1, 1, 1], [5, 5, 5], [1, 0]]
+    from ebf import learning as L  # the fast implementations, only to cross-check the closed forms here
+
+    for counts in samples:
+        if sum(counts) == 0:
+            continue
+        frame = LABELS[:len(counts)]
+        inputs = {"counts": {x: k for x, k in zip(frame, counts)}}
+        for s_ in (1, 2):
+            c.add("idm", frame, inputs, mass_json(_idm_by_definition(frame, counts, s_)), {"s": s_})
+        for alpha in (Fraction(1, 20), Fraction(1, 10)):
+            lo, up = goodman_mp(counts, alpha)
+            params = {"alpha": float(alpha)}
+            mcd = consonant_json(frame, mcd_possibility_mp(lo, up))
+            approx = consonant_json(frame, [min(sum((min(up[i], u) for u in up), 0 * up[0]), 1) for i in range(len(up))])
+            for name, got, fast in (("mcd", mcd, L.mcd), ("mcd_approx", approx, L.mcd_approx)):
+                _cross_check(name, got, fast(frame, counts, alpha=float(alpha)), frame)
+                c.add(name, frame, inputs, got, params)
+            bo = belmax_ordered_json(frame, lo, up)
+            if bo is not None:
+                _cross_check("belmax_ordered", bo, L.belmax_ordered(frame, counts, alpha=float(alpha)), frame)
+                c.add("belmax_ordered", frame, inputs, bo, params)
+    return c.cases
+
+
+def _idm_by_definition(frame: str, counts: list[int], s: int) -> MassFunction:
+    """Eq. (5.21)-(5.24): m({x_i}) = n_i / (n + s), m(Theta) = s / (n + s)."""
+    n = sum(counts)
+    masses = {1 << i: Fraction(k, n + s) for i, k in enumerate(counts) if k}
+    full = (1 << len(frame)) - 1
+    masses[full] = masses.get(full, Fraction(0)) + Fraction(s, n + s)
+    return make_mass(frame, masses)
+
+
+def _cross_check(name: str, got: dict, fast: MassFunction, frame: str) -> None:
+    """The closed forms above against ebf's fast (LP / float) implementations: a generator bug guard."""
+    theirs = {subset_str(frame, A): float(v) for A, v in fast.to_dict().items()}
+    for k in set(got) | set(theirs):
+        if abs(got.get(k, 0.0) - theirs.get(k, 0.0)) > 1e-9:
+            raise RuntimeError(f"{name}: the 60-digit closed form and ebf disagree at {k!r}: {got} vs {theirs}")
+
+
 TOPICS = {
     # topic: (seed, builder, description)
     "representations": (2014_01, representations,
@@ -610,7 +777,8 @@ TOPICS = {
         "Conditional belief functions from singleton conditionals m[w] on Theta, one per element w of a second frame "
         "Omega (labels u..z): m[A] is the disjunctive combination of m[w], w in A (Eq. 2.59-2.60; unnormalized m[w] "
         "allowed); bel[A](B) and pl[A](B) of that mass function, given for normalized m[w] only, where they equal "
-        "Eq. 2.61-2.62."),
+        "Eq. 2.61-2.62; and the evidential prediction m'(B) = sum over A of m(A) m[A](B) with transition models "
+        "m[x] on the same frame, one per element x (Eq. 3.6-3.7), for a normalized m."),
     "gbt": (2014_06, gbt,
         "Smets' generalized Bayesian theorem from singleton likelihoods l(x) = pl[x](y) in [0, 1]: m (Eq. 2.70), bel "
         "(2.71), pl (2.72), q (2.73), normalized by eta (2.74) or not; several conditionally independent observations "
@@ -619,6 +787,14 @@ TOPICS = {
     "decision": (2014_07, decision,
         "The pignistic transformation BetP(a) = sum over A containing a of m(A) / (|A| (1 - m(empty))) (Eq. 2.83; "
         "TotalConflictError if m(empty) = 1), and the pignistic expected value E(X) = sum of X(a) BetP(a) (Eq. 2.84)."),
+    "learning": (2014_09, learning,
+        "Mass functions learned from counts n_i of the elements (Chapter 5): the imprecise Dirichlet model "
+        "m({x_i}) = n_i / (n + s), m(Theta) = s / (n + s) (Eq. 5.21-5.24; exact); and, from Goodman's simultaneous "
+        "confidence intervals [l_i, u_i] (Eq. 5.27-5.29, chi-square(1) quantile of order 1 - alpha/d), as floats "
+        "(17 significant digits, evaluated in 60-digit arithmetic): the most committed consonant mass function "
+        "dominating the pignistic confidence set, MCD (Eq. 5.40-5.41), its upper bound MCD* with "
+        "poss(x_i) = min(1, sum_k min(u_i, u_k)) (Eq. 5.42), and BelMax* on the ordered frame a < b < ..., whose "
+        "focal sets are intervals (Eq. 5.34-5.35, with P-(X) = max(sum over X of l, 1 - sum outside X of u))."),
     "uncertainty": (2014_08, uncertainty,
         "Uncertainty measures as floats (17 significant digits, the double nearest to the exact value): Shannon entropy "
         "(Eq. 2.85), generalized Hartley non-specificity GH (Eq. 2.87), aggregate uncertainty AU = max entropy over the "
