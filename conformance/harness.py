@@ -38,6 +38,8 @@ from pathlib import Path
 
 DEFAULT_TOLERANCE = 1e-9
 HERE = Path(__file__).resolve().parent
+if str(HERE / "adapters") not in sys.path:  # the adapters' helpers (common.py): value parsing, NotApplicable
+    sys.path.insert(0, str(HERE / "adapters"))
 
 
 def load_adapter(path: Path):
@@ -73,8 +75,8 @@ def _versions(adapter) -> dict:
 
 def _number(x):
     """A result entry as Fraction (exact types) or float; anything else raises TypeError."""
-    if isinstance(x, bool):
-        raise TypeError("a bool is not a number")
+    if isinstance(x, (bool, str, bytes)):
+        raise TypeError(f"a {type(x).__name__} is not a number")
     if isinstance(x, (int, Fraction)):
         return Fraction(x)
     if hasattr(x, "item") and not isinstance(x, float):  # numpy / torch scalars
@@ -104,7 +106,9 @@ def compare_value(got, expected, exact: bool, tol: float):
     from common import rational
 
     e = rational(expected)
-    if exact and isinstance(g, Fraction):
+    if exact:  # an exact library must return the rational itself
+        if not isinstance(g, Fraction):
+            return (str(e), f"{g!r} (a float from a library declared exact)")
         return None if g == e else (str(e), str(g))
     g = float(g)
     if math.isnan(g) or abs(g - float(e)) > tol * max(1.0, abs(float(e))):

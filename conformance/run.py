@@ -243,6 +243,8 @@ def _cell(entry: dict) -> str:
     status = entry["status"]
     if status == "not provided":
         return "—"
+    if status == "not run":
+        return "not run"
     parts = []
     for v in entry["variants"].values():
         applicable = v["passed"] + v["failed"] + v["errors"]
@@ -278,8 +280,8 @@ def render_markdown(report: dict) -> str:
         "|---|" + "---|" * len(names),
     ]
     for topic, op, n in report["operations"]:
-        row = [f"`{op}` ({n})"] + [(_cell(libs[x]["operations"][op]) if libs[x].get("operations") else "not run")
-                                  for x in names]
+        row = [f"`{op}` ({n})"] + [(_cell(libs[x]["operations"].get(op, {"status": "not run"}))
+                                   if libs[x].get("operations") else "not run") for x in names]
         lines.append("| " + " | ".join(row) + " |")
     lines += ["", "| library | version | numerics | exact | tolerance |", "|---|---|---|---|---|"]
     for x in names:
@@ -297,8 +299,8 @@ def render_markdown(report: dict) -> str:
         lines += [f"Adapter `conformance/adapters/{lib['adapter']}.py`; requirements `{' '.join(lib['requirements'])}`.", ""]
         lines += ["| operation | variant | passed | failed | errors | n/a | first problem |", "|---|---|---|---|---|---|---|"]
         for topic, op, n in report["operations"]:
-            entry = lib["operations"][op]
-            if entry["status"] == "not provided":
+            entry = lib["operations"].get(op, {"status": "not run"})
+            if entry["status"] in ("not provided", "not run"):
                 continue
             for variant, v in entry["variants"].items():
                 problem = ""

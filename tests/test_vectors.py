@@ -409,6 +409,35 @@ def test_adapter_example_passes_everything_it_implements(capsys):
     assert set(results) == set(TOPICS) and sum(c["failed"] for c in results.values()) == 0
     passed_ops = {k[len("passed:"):] for c in results.values() for k in c if k.startswith("passed:")}
     assert passed_ops == set(example.ADAPTERS), f"implemented but never exercised: {set(example.ADAPTERS) - passed_ops}"
+    # every operation family of the vectors is covered: nothing is skipped
+    assert passed_ops == {c["operation"] for c in CASES} and all(c["skipped"] == 0 for c in results.values())
+
+
+def _example_module():
+    spec = importlib.util.spec_from_file_location("check_against_vectors", ROOT / "examples" / "check_against_vectors.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    return example
+
+
+@pytest.mark.parametrize("bad", ["1e-10000000", "0.5", "1/0", "+1/2", " 1/2", "nan", "1/-3", "9" * 401, 0.5, None])
+def test_adapter_example_refuses_malformed_values_quickly(tmp_path, capsys, bad):
+    """A downloaded vector file with a value that is not 'p/q' (e.g. "1e-10000000", which Fraction() would
+    expand into a ten-million-digit integer) stops the example checker at once with a clear message."""
+    import time
+
+    example = _example_module()
+    case = {"id": "rules/dempster/001", "operation": "dempster", "frame": "ab", "params": {},
+            "inputs": {"m1": {"a": bad, "ab": "1/2"}, "m2": {"b": "1"}}, "expected": {"a": "1"}}
+    doc = {"format": "ebf-vectors/1", "topic": "rules", "description": "x", "generator": "x", "seed": 0, "cases": [case]}
+    (tmp_path / "rules.json").write_text(json.dumps(doc), encoding="utf-8")
+    t0 = time.perf_counter()
+    assert example.main([str(tmp_path)]) == 2
+    assert time.perf_counter() - t0 < 1.0
+    assert "not an exact rational" in capsys.readouterr().err
+    with pytest.raises(example.VectorFormatError):
+        example.rational(bad)
+    assert example.rational("-3/7") == Fraction(-3, 7) and example.rational("12") == 12
 
 
 # -- the README stays true to the files ---------------------------------------------------------------------------------------

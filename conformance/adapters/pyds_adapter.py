@@ -66,8 +66,28 @@ def _from(method, rep):
     return run
 
 
+def _resolvable(case, n: int) -> None:
+    """A Monte-Carlo estimate from n samples cannot see a focal set of mass far below 1/n, nor
+    normalize when fewer than ~100 of its samples escape the conflict: such cases are n/a."""
+    masses = [v for m in c.mass_inputs(case) for v in m.values()] if any(
+        k.startswith("m") and k[1:].isdigit() for k in case["inputs"]) else []
+    if masses and min(masses) * n < 100:
+        raise c.NotApplicable(f"a focal mass below 100/n: not resolvable with n = {n} samples")
+    if case["operation"] == "dempster" and n * float(1 - _conflict(case)) < 100:
+        raise c.NotApplicable(f"n (1 - K) < 100: fewer than 100 of n = {n} samples escape the conflict")
+
+
+def _conflict(case):
+    ms = c.mass_inputs(case)
+    conj = c.fold(lambda a, b: {A: sum((x * y for B, x in a.items() for C, y in b.items() if B & C == A), 0)
+                                for A in {B & C for B in a for C in b}}, ms)
+    return conj.get(frozenset(), 0)
+
+
 def _combine(normalization, sample_count=None, importance_sampling=False):
     def run(case):
+        if sample_count:
+            _resolvable(case, sample_count)
         ms = _inputs(case)
         random.seed(2014)
         out = ms[0].combine_conjunctive(ms[1:], normalization=normalization, sample_count=sample_count,
@@ -83,14 +103,13 @@ def _effective(case, n, normalization, importance_sampling):
     """Samples behind a normalized direct-sampling estimate: those not lost to conflict, n·(1 - K)."""
     if not normalization or importance_sampling:
         return n
-    ms = c.mass_inputs(case)
-    conj = c.fold(lambda a, b: {A: sum((x * y for B, x in a.items() for C, y in b.items() if B & C == A), 0)
-                                for A in {B & C for B in a for C in b}}, ms)
-    return max(1, int(n * (1 - float(conj.get(frozenset(), 0)))))
+    return max(1, int(n * (1 - float(_conflict(case)))))
 
 
 def _disjunctive(sample_count=None):
     def run(case):
+        if sample_count:
+            _resolvable(case, sample_count)
         ms = _inputs(case)
         random.seed(2014)
         out = _out(case, ms[0].combine_disjunctive(ms[1:], sample_count=sample_count))
@@ -181,6 +200,29 @@ def _hartley(case):
     return m.hartley_measure()
 
 
+def _predict(sample_count=None):
+    def run(case):
+        prior = _mf(c.mass(case))
+        models = {x: _mf({c.subset(k): c.rational(v) for k, v in o.items()}) for x, o in case["inputs"]["models"].items()}
+        random.seed(2014)
+        if sample_count is None:
+            out = prior.markov(lambda e: models[e].copy())
+            return _out(case, out)
+        out = prior.markov(lambda e, n: models[e].sample(n), sample_count=sample_count)
+        return c.Sampled(_out(case, out), sample_count)
+    return run
+
+
+def _learn(method):
+    def run(case):
+        hist = {x: int(k) for x, k in case["inputs"]["counts"].items()}
+        p = case["params"]
+        if method == "idm":
+            return _out(case, MassFunction.from_samples(hist, method="idm", s=float(p["s"])))
+        return _out(case, MassFunction.from_samples(hist, method=method, alpha=p["alpha"]))
+    return run
+
+
 OPERATIONS = {
     "m": _rep("__getitem__"),
     "bel": _rep("bel"),
@@ -211,6 +253,12 @@ OPERATIONS = {
     "gbt_posterior": _gbt_posterior(),
     "pignistic": _pignistic,
     "generalized_hartley": _hartley,
+    "predict": _predict(),
+    "predict@monte-carlo": _predict(MC_SAMPLES),
+    "idm": _learn("idm"),
+    "mcd": _learn("mcd"),
+    "mcd_approx": _learn("mcd-approximate"),
+    "belmax_ordered": _learn("maxbel-ordered"),
 }
 
 NOTES = {
@@ -228,4 +276,8 @@ NOTES = {
     "gbt_posterior": "prior.combine_gbt(likelihoods, normalization=...)",
     "pignistic": "pignistic()",
     "generalized_hartley": "hartley_measure()",
+    "predict": "prior.markov(transition_model) with transition_model(x) = m[x]; monte-carlo: sample_count=20000, "
+               "transition_model(x, n) = m[x].sample(n)",
+    "idm, mcd, mcd_approx, belmax_ordered": "MassFunction.from_samples(histogram, method='idm' (s), 'mcd', "
+                                            "'mcd-approximate', 'maxbel-ordered' (alpha))",
 }
