@@ -29,7 +29,7 @@ import pytest
 
 import ebf
 from ebf import MassFunction
-from ebf import learning
+from ebf.recognition import learning
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "tests" / "vectors"
@@ -171,7 +171,7 @@ OPERATIONS = {
     "aggregate_uncertainty": lambda c, x: ebf.aggregate_uncertainty(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
     "aggregate_uncertainty_distribution": lambda c, x: ebf.aggregate_uncertainty_distribution(mass(c["frame"], c["inputs"]["m"], x)),
     "pignistic_entropy": lambda c, x: ebf.pignistic_entropy(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
-    "predict": lambda c, x: mass_result(ebf.predict_exact(mass(c["frame"], c["inputs"]["m"], x),
+    "predict": lambda c, x: mass_result(ebf.filtering.exact_predict(mass(c["frame"], c["inputs"]["m"], x),
                                                           {w: mass(c["frame"], o, x) for w, o in c["inputs"]["models"].items()})),
     "idm": lambda c, x: mass_result(learning.idm(c["frame"], _counts(c), s=c["params"]["s"])),
     "mcd": lambda c, x: mass_result(learning.mcd(c["frame"], _counts(c), alpha=c["params"]["alpha"])),

@@ -708,7 +708,7 @@ def learning(rng: np.random.Generator) -> list[dict]:
         for _ in range(3):
             samples.append([int(x) for x in rng.integers(0, 25, size=d)])
     samples += [[0, 7, 3], [40, 1, 1, 1], [5, 5, 5], [1, 0]]
-    from ebf import learning as L  # the fast implementations, only to cross-check the closed forms here
+    from ebf.recognition import learning as L  # the fast implementations, only to cross-check the closed forms
 
     for counts in samples:
         if sum(counts) == 0:
