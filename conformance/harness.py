@@ -43,7 +43,18 @@ if str(HERE / "adapters") not in sys.path:  # the adapters' helpers (common.py):
 
 
 def load_adapter(path: Path):
-    """Import an adapter module from its file (its directory and adapters/ go on sys.path)."""
+    """Import an adapter module from its file (its directory and adapters/ go on sys.path).
+
+    Parameters
+    ----------
+    path : Path
+        The adapter's ``.py`` file.
+
+    Returns
+    -------
+    module
+        The adapter, with ``OPERATIONS`` and optionally ``EXACT``, ``TOLERANCE``, ``NOTES``.
+    """
     for d in (HERE / "adapters", path.parent):
         if str(d) not in sys.path:
             sys.path.insert(0, str(d))
@@ -92,8 +103,25 @@ def _show(x) -> str:
     return str(x)
 
 
-def compare_value(got, expected, exact: bool, tol: float):
-    """None if ``got`` matches ``expected`` (a vector value string or a float), else (expected, got) strings."""
+def compare_value(got, expected, exact: bool, tol: float) -> tuple[str, str] | None:
+    """Compare one entry of a result with the vectors' value.
+
+    Parameters
+    ----------
+    got : number
+        The library's value (int, Fraction, float, numpy or torch scalar).
+    expected : str or float
+        A rational ``"p/q"`` or a float of the vectors.
+    exact : bool
+        The library is declared exact: a rational must come back as that rational.
+    tol : float
+        Tolerance for floats, ``|got - expected| <= tol * max(1, |expected|)``.
+
+    Returns
+    -------
+    None or (str, str)
+        None on agreement, else (expected, got) as text.
+    """
     try:
         g = _number(got)
     except (TypeError, ValueError):
@@ -117,7 +145,7 @@ def compare_value(got, expected, exact: bool, tol: float):
 
 
 def deviation(got, expected) -> float:
-    """|got - expected| as a float (0 when the result is exact and equal)."""
+    """|got - expected| as a float (0 when the result is exact and equal; inf for a non-number)."""
     try:
         g = _number(got)
     except (TypeError, ValueError):
@@ -197,7 +225,24 @@ def _maybe(v):
 
 
 def run_case(adapter, fn, case: dict, exact: bool, tol: float) -> dict:
-    """Evaluate one case; never raises (every outcome is a status)."""
+    """Evaluate one case with one of the adapter's functions; never raises.
+
+    Parameters
+    ----------
+    adapter : module
+        The adapter (unused but for future per-adapter options).
+    fn : callable
+        The adapter's function for the case's operation (or variant).
+    case : dict
+        A vector case.
+    exact, tol
+        As in :func:`compare_value`.
+
+    Returns
+    -------
+    dict
+        ``{"status": "passed" | "failed" | "error" | "na", ...}`` with the details of the outcome.
+    """
     from common import NotApplicable
 
     expected = case["expected"]
@@ -243,6 +288,7 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.flush()
 
     adapter = load_adapter(args.adapter)
+    cases = list(iter_cases(args.vectors))  # parsed before the first case: the watchdog times computations only
     ops = adapter.OPERATIONS
     exact = bool(getattr(adapter, "EXACT", False))
     tol = float(getattr(adapter, "TOLERANCE", DEFAULT_TOLERANCE))
@@ -253,7 +299,7 @@ def main(argv: list[str] | None = None) -> int:
     for name, fn in ops.items():
         op, _, variant = name.partition("@")
         by_op.setdefault(op, []).append((variant, fn))
-    for case in iter_cases(args.vectors):
+    for case in cases:
         op = case["operation"]
         if op not in by_op or (only and op not in only):
             continue

@@ -168,7 +168,18 @@ def _kill(proc: subprocess.Popen) -> None:
 
 
 def vector_operations(vectors: Path = VECTORS) -> list[tuple[str, str, int]]:
-    """(topic, operation, number of cases) for every operation in the vectors, in file order."""
+    """Every operation in the vectors, in file order.
+
+    Parameters
+    ----------
+    vectors : Path
+        Directory of the vector files.
+
+    Returns
+    -------
+    list of (str, str, int)
+        (topic, operation, number of cases).
+    """
     out, seen = [], {}
     for path in sorted(vectors.glob("*.json")):
         doc = json.loads(path.read_text(encoding="utf-8"))
@@ -182,7 +193,25 @@ def vector_operations(vectors: Path = VECTORS) -> list[tuple[str, str, int]]:
 
 
 def summarize(run: dict, operations: list[tuple[str, str, int]]) -> dict:
-    """Per operation (and per variant of it): counts, status, first failure and first error."""
+    """Per operation (and per variant of it): counts, status, first failure and first error.
+
+    Parameters
+    ----------
+    run : dict
+        The output of :func:`run_adapter`.
+    operations : list of (str, str, int)
+        :func:`vector_operations` of the vectors the adapter ran on.
+
+    Returns
+    -------
+    dict
+        ``{operation: {"status": "not provided"}}`` or ``{operation: {"status": worst, "variants":
+        {variant or "-": {"cases", "passed", "failed", "errors", "na", "status", "first_failure",
+        "failed_ids", "first_error", "error_types", "error_ids", "na_reasons", "max_deviation"}}}}``
+        (the optional keys only when they apply). A variant's status is ``failed`` if any case
+        failed, else ``error`` if any raised (or timed out, or crashed), else ``passed``, or ``n/a``
+        if every case was outside the library's documented domain; the operation's is its worst.
+    """
     provided = defaultdict(list)
     for name in (run["meta"] or {}).get("operations", []):
         op, _, variant = name.partition("@")
@@ -260,6 +289,19 @@ def _cell(entry: dict) -> str:
 
 
 def render_markdown(report: dict) -> str:
+    """CONFORMANCE.md from the report of :func:`build_report`: the summary matrix, the versions, and
+    per library every operation it provides with its counts and first problem.
+
+    Parameters
+    ----------
+    report : dict
+        The JSON document.
+
+    Returns
+    -------
+    str
+        Markdown text.
+    """
     libs = report["libraries"]
     names = list(libs)
     env = report["environment"]
@@ -321,8 +363,23 @@ def render_markdown(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def build_report(runs: dict, operations, libraries: dict) -> dict:
-    """The JSON document: environment, rule, and per library its meta and per-operation summary."""
+def build_report(runs: dict, operations: list[tuple[str, str, int]], libraries: dict) -> dict:
+    """The JSON document: environment, comparison rule, and per library its meta and per-operation summary.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{library name: run_adapter(...) output}``.
+    operations : list of (str, str, int)
+        :func:`vector_operations`.
+    libraries : dict
+        ``{library name: {"distribution", "requirements", "adapter"}}``.
+
+    Returns
+    -------
+    dict
+        The content of CONFORMANCE.json (format ``ebf-conformance/1``).
+    """
     libs = {}
     for name, run in runs.items():
         lib = libraries[name]
@@ -355,6 +412,7 @@ def build_report(runs: dict, operations, libraries: dict) -> dict:
 
 
 def write_reports(report: dict, out_dir: Path = ROOT) -> None:
+    """Write CONFORMANCE.json and CONFORMANCE.md (rendered from it) into ``out_dir``."""
     (out_dir / "CONFORMANCE.json").write_text(json.dumps(report, indent=1, ensure_ascii=False, sort_keys=False) + "\n",
                                               encoding="utf-8")
     (out_dir / "CONFORMANCE.md").write_text(render_markdown(report), encoding="utf-8")
@@ -364,6 +422,7 @@ def write_reports(report: dict, out_dir: Path = ROOT) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Command line: install (or reuse) each library's environment, run its adapter, write the reports."""
     from conformance.libraries import LIBRARIES
     from conformance.venvs import ensure_venv, venv_python
 

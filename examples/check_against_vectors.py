@@ -398,6 +398,26 @@ def _gbt_posterior(c):
     return _as_mass_json(c["frame"], dempster(prior, m) if c["params"]["normalize"] else conjunctive(prior, m))
 
 
+def _pairs(text):
+    """A joint subset of the product topic ("auav": tokens "xy" of the two factors) as a set of pairs."""
+    return frozenset((text[i], text[i + 1]) for i in range(0, len(text), 2))
+
+
+def _marginalize(c):  # Eq. (2.50)-(2.51): project every focal set on factor `axis`
+    axis, factor = c["params"]["axis"], c["params"]["factors"][c["params"]["axis"]]
+    out: dict = {}
+    for k, v in c["inputs"]["m"].items():
+        A = frozenset(pair[axis] for pair in _pairs(k))
+        out[A] = out.get(A, ZERO) + rational(v)
+    return _as_mass_json(factor, out)
+
+
+def _vacuous_extension(c):  # Eq. (2.48)-(2.49): A x Θ_other
+    axis, (f1, f2) = c["params"]["axis"], c["params"]["factors"]
+    tokens = [x + y for x in f1 for y in f2]
+    return {"".join(t for t in tokens if t[axis] in A): v for A, v in _m(c).items()}
+
+
 def _counts(c):
     return [c["inputs"]["counts"][x] for x in c["frame"]]
 
@@ -464,6 +484,8 @@ ADAPTERS = {
     "aggregate_uncertainty": lambda c: shannon_entropy(au_distribution(_m(c), c["frame"]), _base(c)),
     "aggregate_uncertainty_distribution": lambda c: au_distribution(_m(c), c["frame"]),
     "pignistic_entropy": lambda c: shannon_entropy(pignistic(_m(c), c["frame"]), _base(c)),
+    "marginalize": _marginalize,
+    "vacuous_extension": _vacuous_extension,
     "idm": _idm,
     "mcd": _learned("mcd"),
     "mcd_approx": _learned("mcd_approx"),

@@ -47,7 +47,8 @@ def good():
 
 @pytest.fixture(scope="module")
 def buggy():
-    run = run_adapter(sys.executable, STANDIN / "buggy_adapter.py", VECTORS, case_timeout=1.5, log=lambda s: None)
+    # 4 s per case: the stand-in's cases take milliseconds, so only the injected hang reaches it
+    run = run_adapter(sys.executable, STANDIN / "buggy_adapter.py", VECTORS, case_timeout=4, log=lambda s: None)
     return run, summarize(run, OPERATIONS)
 
 
@@ -100,6 +101,7 @@ def test_watchdog_reports_timeouts_and_crashes_and_goes_on(buggy):
     _, summary = buggy
     p = variant(summary, "pignistic")
     assert p["error_ids"] == ["decision/pignistic/003"] and p["error_types"] == ["Timeout"]
+    assert p["first_error"]["message"] == "no result within 4 s"
     assert p["passed"] == len(ids("pignistic")) - 1
     conj = variant(summary, "conjunctive")
     assert conj["error_ids"] == ["rules/conjunctive/002"] and conj["error_types"] == ["Crash (exit 3)"]
@@ -176,3 +178,45 @@ def test_committed_table_is_complete_and_consistent():
                 assert v["passed"] + v["failed"] + v["errors"] + v["na"] == v["cases"], (name, op)
                 assert (v["status"] == "failed") == (v["failed"] > 0), (name, op)
     assert (ROOT / "CONFORMANCE.md").read_text(encoding="utf-8") == render_markdown(report)
+
+
+def test_adapters_and_harness_never_import_ebf():
+    import ast
+
+    for path in sorted((ROOT / "conformance").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            assert not any(n == "ebf" or n.startswith("ebf.") or n.startswith("data_generators") for n in names), path
+
+
+def test_every_library_has_an_adapter_file():
+    from conformance.libraries import LIBRARIES
+
+    for lib in LIBRARIES.values():
+        assert (ROOT / "conformance" / "adapters" / f"{lib.adapter}.py").exists(), lib.name
+        assert all("==" in r for r in lib.requirements), lib.name  # pinned
+
+
+def test_cached_environment_is_reused_without_pip(tmp_path, monkeypatch):
+    """ensure_venv returns a cached environment whose recorded requirements match, and calls nothing."""
+    import subprocess
+
+    from conformance.libraries import Library
+    from conformance.venvs import ensure_venv
+
+    lib = Library("fake", "fake", ("fake==1.0", "numpy==2.4.6"), "fake_adapter")
+    py = tmp_path / "fake" / "bin" / "python"
+    py.parent.mkdir(parents=True)
+    py.write_text("")
+    (tmp_path / "fake" / "ebf-requirements.txt").write_text("fake==1.0\nnumpy==2.4.6\n")
+
+    def no_subprocess(*args, **kwargs):
+        raise AssertionError(f"ensure_venv ran {args[0]!r} although the cache matches")
+
+    monkeypatch.setattr(subprocess, "run", no_subprocess)
+    assert ensure_venv(lib, root=tmp_path, log=lambda s: None) == py
+    (tmp_path / "fake" / "ebf-requirements.txt").write_text("fake==0.9\n")  # stale: it would rebuild
+    with pytest.raises(AssertionError, match="although the cache matches"):
+        ensure_venv(lib, root=tmp_path, log=lambda s: None)

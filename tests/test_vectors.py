@@ -34,7 +34,7 @@ from ebf.recognition import learning
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "tests" / "vectors"
 TOPICS = ("representations", "conversions", "rules", "conditioning", "conditional", "gbt", "decision", "uncertainty",
-          "learning")
+          "learning", "product")
 TOL = 1e-12
 #: looser tolerance where ebf's fast form is an LP or rounds: ebf.learning.mcd snaps its LP optimum to 12
 #: decimals (so equal possibility levels stay equal), which moves a mass by up to ~1e-12
@@ -132,6 +132,32 @@ def _likelihoods(case, exact):
     return [labelled(lik, exact) for lik in case["inputs"]["likelihoods"]]
 
 
+def _tokens_to_set(text: str) -> list[tuple[str, str]]:
+    """A joint subset of the product topic, "auav", as the list of pairs [("a", "u"), ("a", "v")]."""
+    return [(text[i], text[i + 1]) for i in range(0, len(text), 2)]
+
+
+def _joint(case, exact):
+    P = ebf.product_frame(*case["params"]["factors"])
+    return P, MassFunction(P, {frozenset(_tokens_to_set(k)): number(v, exact) for k, v in case["inputs"]["m"].items()})
+
+
+def _joint_result(m: MassFunction) -> dict:
+    return {"".join(x + y for (x, y) in m.frame.labels if m.frame.mask([(x, y)]) & A): v for A, v in m.to_dict().items()}
+
+
+def _marginalize(case, exact):
+    _, m = _joint(case, exact)
+    return mass_result(ebf.marginalize(m, case["params"]["axis"]))
+
+
+def _vacuous_extension(case, exact):
+    factors, axis = case["params"]["factors"], case["params"]["axis"]
+    P = ebf.product_frame(*factors)
+    m = mass(factors[axis], case["inputs"]["m"], exact)
+    return _joint_result(ebf.vacuous_extension(m, P, axis))
+
+
 def _counts(case) -> list[int]:
     return [case["inputs"]["counts"][x] for x in case["frame"]]
 
@@ -173,6 +199,8 @@ OPERATIONS = {
     "pignistic_entropy": lambda c, x: ebf.pignistic_entropy(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
     "predict": lambda c, x: mass_result(ebf.filtering.exact_predict(mass(c["frame"], c["inputs"]["m"], x),
                                                           {w: mass(c["frame"], o, x) for w, o in c["inputs"]["models"].items()})),
+    "marginalize": _marginalize,
+    "vacuous_extension": _vacuous_extension,
     "idm": lambda c, x: mass_result(learning.idm(c["frame"], _counts(c), s=c["params"]["s"])),
     "mcd": lambda c, x: mass_result(learning.mcd(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
     "mcd_approx": lambda c, x: mass_result(learning.mcd_approx(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
@@ -265,9 +293,18 @@ def test_file_format(topic):
     for case in doc["cases"]:
         assert set(case) == {"id", "operation", "frame", "inputs", "params", "expected"}, case["id"]
         frame = case["frame"]
-        assert (1 <= len(frame) <= 6 or 10 <= len(frame) <= 12) and frame == "abcdefghijkl"[:len(frame)], case["id"]
         topic_, op, num = case["id"].split("/")
         assert topic_ == topic and op == case["operation"] and len(num) == 3 and num.isdigit()
+        if topic == "product":  # a joint frame of two-character tokens "xy", row-major; see the README
+            f1, f2 = case["params"]["factors"]
+            tokens = [x + y for x in f1 for y in f2]
+            assert f1 == "abcdef"[:len(f1)] and f2 == "uvwxyz"[:len(f2)] and frame == "".join(tokens), case["id"]
+            joint = case["inputs"]["m"] if op == "marginalize" else case["expected"]
+            for key in joint:
+                pairs = [key[i:i + 2] for i in range(0, len(key), 2)]
+                assert len(key) % 2 == 0 and pairs == [t for t in tokens if t in pairs], (case["id"], key)
+            continue
+        assert (1 <= len(frame) <= 6 or 10 <= len(frame) <= 12) and frame == "abcdefghijkl"[:len(frame)], case["id"]
         for name, value in case["inputs"].items():
             if name == "counts":
                 assert list(value) == list(frame) and all(isinstance(k, int) and k >= 0 for k in value.values()), case["id"]
@@ -305,7 +342,8 @@ def test_representation_objects_cover_every_subset():
 
 def test_vectors_cover_the_required_ground():
     """Frames of 1-6 elements, the special classes of input, and error cases in the rules."""
-    assert {len(c["frame"]) for c in CASES} == set(range(1, 7)) | {10, 11, 12}
+    assert {len(c["frame"]) for c in CASES if not c["id"].startswith("product/")} == set(range(1, 7)) | {10, 11, 12}
+    assert {tuple(map(len, c["params"]["factors"])) for c in DOCS["product"]["cases"]} >= {(1, 2), (2, 3), (3, 3)}
     ms = [MassFunction(c["frame"], {k: Fraction(v) for k, v in c["inputs"]["m"].items()})
           for c in DOCS["representations"]["cases"]]
     assert any(not m.is_normalized for m in ms) and any(m.is_dogmatic for m in ms)

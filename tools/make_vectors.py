@@ -620,6 +620,60 @@ def uncertainty(rng: np.random.Generator) -> list[dict]:
     return c.cases
 
 
+# -- product frames (Sect. 2.3): marginalization and vacuous extension -------------------------------
+
+SECOND = "uvwxyz"  # labels of the second factor of a product frame
+
+
+def _token(x: str, y: str) -> str:
+    return x + y
+
+
+def product_tokens(f1: str, f2: str) -> list[str]:
+    """The elements of f1 x f2 as two-character tokens "xy", in row-major order."""
+    return [_token(x, y) for x in f1 for y in f2]
+
+
+def relation_str(tokens: list[str], rel) -> str:
+    """A subset of the product frame (a set of tokens) in row-major token order."""
+    return "".join(t for t in tokens if t in rel)
+
+
+def product(rng: np.random.Generator) -> list[dict]:
+    c = Cases("product")
+    for n1, n2 in ((1, 2), (2, 2), (2, 3), (3, 2), (3, 3)):
+        f1, f2 = LABELS[:n1], SECOND[:n2]
+        tokens = product_tokens(f1, f2)
+        frame = "".join(tokens)
+        factors = [f1, f2]
+        for _ in range(3):
+            # a joint mass function on random relations, and the cylinder and rectangle shapes
+            k = int(rng.integers(1, 5))
+            rels = set()
+            while len(rels) < k:
+                mask = int(rng.integers(0, 1 << len(tokens)))
+                rels.add(frozenset(t for i, t in enumerate(tokens) if mask >> i & 1))
+            masses = fractions_summing_to_one(rng, k)
+            joint = {relation_str(tokens, r): rational(v) for r, v in zip(sorted(rels, key=sorted), masses)}
+            for axis, names in ((0, f1), (1, f2)):
+                marg: dict[str, Fraction] = defaultdict(Fraction)
+                for r, v in zip(sorted(rels, key=sorted), masses):  # Eq. (2.50)-(2.51): project each focal set
+                    proj = {t[axis] for t in r}
+                    marg["".join(x for x in names if x in proj)] += v
+                c.add("marginalize", frame, {"m": joint}, {k2: rational(v) for k2, v in marg.items() if v},
+                      {"factors": factors, "axis": axis})
+            for axis, names in ((0, f1), (1, f2)):
+                m = random_mass(rng, len(names), "generic")
+                # relabel the factor's m onto its own labels (random_mass draws on LABELS)
+                marginal = {"".join(names[LABELS.index(x)] for x in key): val for key, val in mass_json(m).items()}
+                ext = {}
+                for key, val in marginal.items():  # Eq. (2.48)-(2.49): A x Theta_other (a cylinder)
+                    cyl = {t for t in tokens if t[axis] in key}
+                    ext[relation_str(tokens, cyl)] = val
+                c.add("vacuous_extension", frame, {"m": marginal}, ext, {"factors": factors, "axis": axis})
+    return c.cases
+
+
 # -- learning (Chapter 5): counts -> mass functions ---------------------------------------------------
 
 
@@ -787,6 +841,13 @@ TOPICS = {
     "decision": (2014_07, decision,
         "The pignistic transformation BetP(a) = sum over A containing a of m(A) / (|A| (1 - m(empty))) (Eq. 2.83; "
         "TotalConflictError if m(empty) = 1), and the pignistic expected value E(X) = sum of X(a) BetP(a) (Eq. 2.84)."),
+    "product": (2014_10, product,
+        "Product frames Theta_1 x Theta_2 (Sect. 2.3): params.factors gives the two factor frames (labels a.. and "
+        "u..); an element (x, y) of the product is the two-character token \"xy\", the frame is the tokens in "
+        "row-major order and a joint subset is the string of its tokens in that order (\"auav\" is {(a,u), (a,v)}). "
+        "marginalize: the joint m projected on factor params.axis, m(A) = sum of m(B) over the B whose projection "
+        "is A (Eq. 2.50-2.51); vacuous_extension: m on factor params.axis taken to the cylinders A x Theta_other "
+        "(Eq. 2.48-2.49)."),
     "learning": (2014_09, learning,
         "Mass functions learned from counts n_i of the elements (Chapter 5): the imprecise Dirichlet model "
         "m({x_i}) = n_i / (n + s), m(Theta) = s / (n + s) (Eq. 5.21-5.24; exact); and, from Goodman's simultaneous "

@@ -223,6 +223,28 @@ def _learn(method):
     return run
 
 
+def _pairs(text):
+    return frozenset((text[i], text[i + 1]) for i in range(0, len(text), 2))
+
+
+def _marginalize(case):
+    """MassFunction.map with the projection its docstring shows (t[axis] for t in h)."""
+    axis, factor = case["params"]["axis"], case["params"]["factors"][case["params"]["axis"]]
+    m = MassFunction({_pairs(k): float(c.rational(v)) for k, v in case["inputs"]["m"].items()})
+    return c.as_json_mass(factor, dict(m.map(lambda h: (t[axis] for t in h)).items()))
+
+
+def _vacuous_extension(case):
+    """MassFunction.map with the cylinder its docstring shows (itertools.product(h, B))."""
+    import itertools
+
+    axis, (f1, f2) = case["params"]["axis"], case["params"]["factors"]
+    m = _mf(c.mass(case))
+    ext = m.map(lambda h: itertools.product(h, f2) if axis == 0 else itertools.product(f1, h))
+    tokens = [x + y for x in f1 for y in f2]
+    return {"".join(t for t in tokens if (t[0], t[1]) in h): v for h, v in ext.items() if v}
+
+
 OPERATIONS = {
     "m": _rep("__getitem__"),
     "bel": _rep("bel"),
@@ -255,6 +277,8 @@ OPERATIONS = {
     "generalized_hartley": _hartley,
     "predict": _predict(),
     "predict@monte-carlo": _predict(MC_SAMPLES),
+    "marginalize": _marginalize,
+    "vacuous_extension": _vacuous_extension,
     "idm": _learn("idm"),
     "mcd": _learn("mcd"),
     "mcd_approx": _learn("mcd-approximate"),
@@ -278,6 +302,7 @@ NOTES = {
     "generalized_hartley": "hartley_measure()",
     "predict": "prior.markov(transition_model) with transition_model(x) = m[x]; monte-carlo: sample_count=20000, "
                "transition_model(x, n) = m[x].sample(n)",
+    "marginalize, vacuous_extension": "MassFunction.map with the projection / cylinder of its docstring",
     "idm, mcd, mcd_approx, belmax_ordered": "MassFunction.from_samples(histogram, method='idm' (s), 'mcd', "
                                             "'mcd-approximate', 'maxbel-ordered' (alpha))",
 }
