@@ -38,7 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 HARNESS = Path(__file__).resolve().parent / "harness.py"
 ADAPTERS = Path(__file__).resolve().parent / "adapters"
 VECTORS = ROOT / "tests" / "vectors"
-CASE_TIMEOUT = 30.0
+CASE_TIMEOUT = 120.0  # generous: a loaded machine slows the LP-based cases (PyDS MCD) tenfold
 STARTUP_TIMEOUT = 300.0
 MEMORY_GB = 8.0
 
@@ -71,7 +71,7 @@ def run_adapter(python: str, adapter: Path, vectors: Path = VECTORS, case_timeou
     python : str
         Interpreter of the library's environment.
     adapter : Path
-        The adapter module (a file; see conformance/adapters/README.md).
+        The adapter module (a file; see conformance/README.md).
     vectors : Path
         Directory of the vector files.
     case_timeout, startup_timeout : float
