@@ -17,3 +17,4 @@ m1 = torch.zeros(8, dtype=torch.float64); m1[1] = 1 - eps; m1[7] = eps
 m2 = torch.zeros(8, dtype=torch.float64); m2[2] = 1 - eps; m2[7] = eps
 k = tb.conflict(m1, m2, F3)
 print("1-K:", float(1 - k), "conflict_weight:", float(tb.conflict_weight(k)), "exact: 27.6310211159288")
+print("dempster near total conflict (clamp=True):", tb.dempster(m1, m2, F3)[0][[1, 2, 7]], "exact: 0.4999999999998750 ×2, 2.5e-13")
