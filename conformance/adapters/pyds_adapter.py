@@ -169,8 +169,6 @@ def _gbt_per_set(form):
     def run(case):
         lik = _lik(case)
         norm = case["params"]["normalize"]
-        if norm and all(v == 0 for _, v in lik):
-            raise c.NotApplicable("an impossible observation: the per-set functions divide by eta = 0")
         return c.representation(case, lambda A: fn(A, lik, normalization=norm))
     return run
 
