@@ -53,6 +53,7 @@ from ..validation import as_finite_array, check_real
 Z_MAX = 5.0
 
 _TINY = 1e-300      # plausibilities this small count as 0 (their reciprocal would overflow)
+_ROUNDING = 1e-9    # masses and plausibilities may leave [0, 1] by this much through float rounding
 
 #: the cause priors of :class:`SonarModel` (``cause_prior``)
 CAUSE_PRIORS = ("thesis", "arc")
@@ -150,7 +151,7 @@ def _unit(a, name: str) -> np.ndarray:
     if raw.dtype == bool or raw.dtype.kind not in "iuf":
         raise LikelihoodError(f"{name} must hold real numbers in [0, 1], got dtype {raw.dtype}")
     arr = raw.astype(float, copy=False)
-    if arr.size and not (arr.min() >= 0 and arr.max() <= 1):
+    if arr.size and not (arr.min() >= -_ROUNDING and arr.max() <= 1 + _ROUNDING):   # rounding of sums is fine
         raise LikelihoodError(f"{name} must lie in [0, 1] (and not be NaN)")
     return arr
 
@@ -430,7 +431,7 @@ def importance_weight_recursive(z: float, cells: ArrayLike, mu: ArrayLike, model
         Invalid inputs; FrameTooLargeError for M' > 400 (the recursion's depth).
     """
     model = _model(model)
-    z = float(_readings(np.asarray(z)).reshape(-1)[0]) if np.size(z) == 1 else _scalar_error()
+    z = _one_reading(z)
     cells, mu = _cone(cells, mu)
     if len(mu) > 400:
         raise FrameTooLargeError(f"the recursion is M' = {len(mu)} calls deep; use importance_weight for long cones")
@@ -451,8 +452,10 @@ def importance_weight_recursive(z: float, cells: ArrayLike, mu: ArrayLike, model
     return weight(-1)
 
 
-def _scalar_error():
-    raise ShapeError("z must be a single reading")
+def _one_reading(z) -> float:
+    if np.size(z) != 1:
+        raise ShapeError("z must be a single reading")
+    return float(_readings(np.asarray(z)).reshape(-1)[0])
 
 
 def _cone(cells, mu) -> tuple[np.ndarray, np.ndarray]:
@@ -484,9 +487,7 @@ def importance_weight_brute_force(z: float, cells: ArrayLike, mu: ArrayLike, mod
         Invalid inputs; FrameTooLargeError for M' > 12.
     """
     model = _model(model)
-    if np.size(z) != 1:
-        _scalar_error()
-    z = float(_readings(np.asarray(z)).reshape(-1)[0])
+    z = _one_reading(z)
     cells, mu = _cone(cells, mu)
     cells = normalized_cells(cells)
     n = len(mu)
@@ -666,9 +667,7 @@ def inverse_model_by_gbt(z: float, mu: ArrayLike, model: SonarModel) -> np.ndarr
         Invalid inputs; FrameTooLargeError for M' > 10.
     """
     model = _model(model)
-    if np.size(z) != 1:
-        _scalar_error()
-    z = float(_readings(np.asarray(z)).reshape(-1)[0])
+    z = _one_reading(z)
     mu = _distances(mu)
     if mu.ndim != 1:
         raise ShapeError(f"mu must be one cone (M',), got shape {mu.shape}")
