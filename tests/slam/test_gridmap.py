@@ -142,11 +142,11 @@ def test_vacuous_prior_and_views():
 def test_bad_input_messages():
     with pytest.raises(ebf.MassError, match="sum to 1"):
         ebf.slam.check_cells([[0.5, 0.5, 0.5, 0.0]])
-    with pytest.raises(ebf.MassError, match="length 4"):
+    with pytest.raises(ebf.ShapeError, match="length 4"):
         ebf.slam.check_cells(np.zeros((2, 3)))
-    with pytest.raises(ebf.EBFError, match="unknown combination rule"):
+    with pytest.raises(ebf.OptionError, match="unknown rule='average'"):
         ebf.slam.combine_cells(ebf.slam.vacuous_map(1), ebf.slam.vacuous_map(1), "average")
-    with pytest.raises(ebf.EBFError, match="shape"):
+    with pytest.raises(ebf.ShapeError, match="shape"):
         ebf.slam.GridSpec((0, 3), 0.1)
 
 
