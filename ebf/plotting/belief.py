@@ -31,17 +31,22 @@ import io
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import is_color_like
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 
-from ..errors import EBFError, FrameTooLargeError
+from ..errors import EBFError, FrameMismatchError, FrameTooLargeError, MassError, OptionError, ShapeError, SubsetError
 from ..frame import Frame
 from ..mass import MassFunction, as_frame
+from ..validation import as_finite_array, check_count, check_option, check_real
+
+if TYPE_CHECKING:  # pragma: no cover
+    from IPython.display import HTML
 
 __all__ = [
     "REPRESENTATION_COLORS",
@@ -87,11 +92,45 @@ MAX_LISTED_BITS = 10
 
 # -- labels and orders ---------------------------------------------------------------------
 
-def subset_label(frame: Frame, mask: int, compact: bool = True) -> str:
-    """A short printable name of a subset: ``∅``, ``a``, ``ab`` (compact, one-character labels)
-    or ``{red, green}`` (:meth:`Frame.format`)."""
+#: the representations whose contributing sets :func:`contributing_sets` knows (Eq. 2.6, 2.10, 2.14, 2.17)
+REPRESENTATIONS = ("m", "b", "bel", "pl", "q")
+
+
+def _check_ax(ax: Any, name: str = "ax") -> Axes:
+    if not isinstance(ax, Axes):
+        raise EBFError(f"{name} must be a matplotlib Axes, got {type(ax).__name__}")
+    return ax
+
+
+def subset_label(frame: Frame | str, mask: int | str | Iterable, compact: bool = True) -> str:
+    """A short printable name of a subset.
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame (a string of one-character labels is read as a frame).
+    mask : int, str or iterable of labels
+        The subset (anything :meth:`Frame.mask` reads).
+    compact : bool
+        With one-character labels, write ``ab`` instead of ``{a, b}``.
+
+    Returns
+    -------
+    str
+        ``∅``, ``a``, ``ab`` (compact) or ``{red, green}`` (:meth:`Frame.format`).
+
+    Raises
+    ------
+    FrameError, SubsetError
+        A frame or subset that cannot be read.
+
+    Examples
+    --------
+    >>> subset_label(Frame("abc"), 0b101)
+    'ac'
+    """
     frame = as_frame(frame)
-    mask = frame.mask(int(mask))
+    mask = frame.mask(mask)
     if mask == 0:
         return "∅"
     if compact and all(isinstance(x, str) and len(x) == 1 for x in frame.labels):
@@ -99,8 +138,33 @@ def subset_label(frame: Frame, mask: int, compact: bool = True) -> str:
     return frame.format(mask)
 
 
-def subsets_by_size(frame: Frame, include_empty: bool = True) -> list[int]:
-    """All masks of a small frame ordered by cardinality, then by mask (∅, a, b, c, ab, ac, ...)."""
+def subsets_by_size(frame: Frame | str, include_empty: bool = True) -> list[int]:
+    """All masks of a small frame ordered by cardinality, then by mask (∅, a, b, c, ab, ac, ...).
+
+    Parameters
+    ----------
+    frame : Frame or str
+        At most ``MAX_LISTED_BITS`` = 10 elements.
+    include_empty : bool
+        Start with ∅ (mask 0).
+
+    Returns
+    -------
+    list of int
+        The masks.
+
+    Raises
+    ------
+    FrameError
+        A frame that cannot be read.
+    FrameTooLargeError
+        More than 10 elements.
+
+    Examples
+    --------
+    >>> subsets_by_size("ab")
+    [0, 1, 2, 3]
+    """
     frame = as_frame(frame)
     if frame.n > MAX_LISTED_BITS:
         raise FrameTooLargeError(f"listing all 2^{frame.n} subsets for display is not useful; pass the subsets to show")
@@ -108,13 +172,40 @@ def subsets_by_size(frame: Frame, include_empty: bool = True) -> list[int]:
     return sorted(masks, key=lambda x: (x.bit_count(), x))
 
 
-def contributing_sets(frame: Frame, subset, representation: str) -> list[int]:
+def contributing_sets(frame: Frame | str, subset: int | str | Iterable, representation: str) -> list[int]:
     """The sets B whose mass enters f(A) for f = m, b, bel, pl or q (Eq. 2.6, 2.10, 2.14, 2.17).
 
     m(A): B = A; b(A): B ⊆ A; bel(A): ∅ ≠ B ⊆ A; pl(A): B ∩ A ≠ ∅; q(A): B ⊇ A.
     So f(A) is the sum of m(B) over the returned B (the tests check this against ebf).
+
+    Parameters
+    ----------
+    frame : Frame or str
+        At most 10 elements.
+    subset : int, str or iterable of labels
+        The set A.
+    representation : {"m", "b", "bel", "pl", "q"}
+        The function f.
+
+    Returns
+    -------
+    list of int
+        The masks B, ordered by size.
+
+    Raises
+    ------
+    OptionError
+        An unknown representation.
+    FrameError, SubsetError, FrameTooLargeError
+        A frame or subset that cannot be read, or a frame of more than 10 elements.
+
+    Examples
+    --------
+    >>> contributing_sets("ab", "a", "pl")
+    [1, 3]
     """
     frame = as_frame(frame)
+    check_option(representation, REPRESENTATIONS, "representation")
     a = frame.mask(subset)
     tests = {
         "m": lambda b: b == a,
@@ -123,14 +214,38 @@ def contributing_sets(frame: Frame, subset, representation: str) -> list[int]:
         "pl": lambda b: b & a != 0,
         "q": lambda b: b & a == a,
     }
-    if representation not in tests:
-        raise EBFError(f"unknown representation {representation!r}; choose one of {', '.join(tests)}")
     return [b for b in subsets_by_size(frame) if tests[representation](b)]
 
 
 def format_value(x: Any, digits: int = 4) -> str:
-    """Fractions as ``3/10``, floats rounded to ``digits`` decimals, everything else by ``str``."""
-    if isinstance(x, bool):
+    """A value as table text: Fractions as ``3/10``, floats rounded to ``digits`` decimals.
+
+    Parameters
+    ----------
+    x : object
+        Booleans become ``yes``/``no``, NaN and None ``—``, infinities ``∞``/``−∞``; anything else
+        is shown by ``str``.
+    digits : int
+        Decimals of a float (0 to 17).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    EBFError
+        ``digits`` not an integer in [0, 17].
+
+    Examples
+    --------
+    >>> format_value(Fraction(3, 10)), format_value(0.123456, 3)
+    ('3/10', '0.123')
+    """
+    digits = check_count(digits, "digits", 0)
+    if digits > 17:
+        raise EBFError(f"digits must be at most 17 (the precision of a float), got {digits}")
+    if isinstance(x, (bool, np.bool_)):
         return "yes" if x else "no"
     if isinstance(x, Fraction):
         return str(x)
@@ -146,19 +261,46 @@ def format_value(x: Any, digits: int = 4) -> str:
 
 
 def html_table(header: Sequence[str], rows: Iterable[Sequence[Any]], caption: str | None = None,
-               digits: int = 4):
+               digits: int = 4) -> HTML:
     """An ``IPython.display.HTML`` table (values through :func:`format_value`).
 
     Shown by JupyterLab and kept by the HTML book; the raw markup is the object's ``.data``.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names (escaped).
+    rows : iterable of sequences
+        One sequence of values per row, each as long as ``header``.
+    caption : str, optional
+        Table caption.
+    digits : int
+        Decimals of floats (:func:`format_value`).
+
+    Returns
+    -------
+    IPython.display.HTML
+
+    Raises
+    ------
+    ShapeError
+        A row whose length differs from the header's, or a row that is not a sequence.
+    EBFError
+        A bad ``digits``.
     """
     from IPython.display import HTML
 
+    format_value(0, digits)
+    if isinstance(header, str):
+        header = [header]
     head = "".join(f"<th>{_html.escape(str(h))}</th>" for h in header)
     body = []
     for row in rows:
+        if isinstance(row, str) or not isinstance(row, Iterable):
+            raise ShapeError(f"a table row must be a sequence of values, got {type(row).__name__}")
         row = list(row)
         if len(row) != len(header):
-            raise EBFError(f"a table row has {len(row)} cells but the header has {len(header)}")
+            raise ShapeError(f"a table row has {len(row)} cells but the header has {len(header)}")
         body.append("<tr>" + "".join(f"<td>{_html.escape(format_value(v, digits))}</td>" for v in row) + "</tr>")
     cap = f"<caption>{_html.escape(caption)}</caption>" if caption else ""
     return HTML(f'<table class="ebf-table">{cap}<thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody></table>')
@@ -205,7 +347,7 @@ def _hasse_boxes(n: int, include_empty: bool) -> tuple[dict[int, np.ndarray], li
 
 
 def draw_subsets(ax: Axes, frame: Frame | str, highlight: Iterable[int] = (), *, masses: MassFunction | None = None,
-                 target=None, color: str = REPRESENTATION_COLORS["m"], layout: str = "auto",
+                 target: int | str | Iterable | None = None, color: str = REPRESENTATION_COLORS["m"], layout: str = "auto",
                  include_empty: bool = False, title: str | None = None) -> dict[int, Any]:
     """Draw the subsets of a small frame as regions (three elements) or boxes (Hasse diagram).
 
@@ -225,23 +367,49 @@ def draw_subsets(ax: Axes, frame: Frame | str, highlight: Iterable[int] = (), *,
     include_empty : bool
         Draw ∅ too (Hasse layout only; the triangle, like Fig. 2.1, leaves it out).
 
+    color : matplotlib colour
+        Fill of the highlighted sets.
+    title : str, optional
+        Panel title.
+
     Returns
     -------
     dict mask -> patch
         The patch of every drawn set (so callers and tests can inspect the colours).
+
+    Raises
+    ------
+    FrameTooLargeError
+        More than 5 elements.
+    OptionError
+        An unknown layout, or a colour matplotlib does not know.
+    FrameMismatchError
+        ``masses`` on another frame.
+    MassError
+        ``masses`` not a MassFunction.
+    FrameError, SubsetError
+        A frame or subset that cannot be read.
+    EBFError
+        ``ax`` not an Axes, or the triangle layout for a frame other than three elements.
     """
+    _check_ax(ax)
     frame = as_frame(frame)
     if frame.n > MAX_DRAWN_BITS:
         raise FrameTooLargeError(f"drawing all subsets is for frames of at most {MAX_DRAWN_BITS} elements, got {frame.n}")
+    if masses is not None and not isinstance(masses, MassFunction):
+        raise MassError(f"masses must be an ebf.MassFunction, got {type(masses).__name__}")
     if masses is not None and masses.frame != frame:
-        raise EBFError("the mass function is defined on another frame than the one drawn")
+        raise FrameMismatchError("the mass function is defined on another frame than the one drawn")
+    check_option(layout, ("auto", "triangle", "hasse"), "layout")
+    if not isinstance(color, str) or not is_color_like(color):
+        raise OptionError(f"color must be a matplotlib colour name or hex string, got {color!r}")
     if layout == "auto":
         layout = "triangle" if frame.n == 3 and not include_empty else "hasse"
     if layout == "triangle" and (frame.n != 3 or include_empty):
-        raise EBFError("the triangle layout (Fig. 2.1) is for three-element frames without ∅; use layout='hasse'")
-    if layout not in ("triangle", "hasse"):
-        raise EBFError(f"unknown layout {layout!r}; choose 'auto', 'triangle' or 'hasse'")
-    lit = {frame.mask(int(x)) for x in highlight}
+        raise OptionError("the triangle layout (Fig. 2.1) is for three-element frames without ∅; use layout='hasse'")
+    if isinstance(highlight, (int, np.integer)):
+        highlight = [highlight]
+    lit = {frame.mask(x) for x in highlight}
     tmask = None if target is None else frame.mask(target)
     patches: dict[int, Any] = {}
 
@@ -287,12 +455,13 @@ def draw_subsets(ax: Axes, frame: Frame | str, highlight: Iterable[int] = (), *,
     for side in ax.spines.values():
         side.set_visible(False)
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(str(title), fontsize=10)
     return patches
 
 
-def plot_representations(m: MassFunction | Frame | str, subset="ab", representations: Sequence[str] = ("m", "bel", "pl", "q"),
-                         *, layout: str = "auto", figsize: tuple[float, float] | None = None):
+def plot_representations(m: MassFunction | Frame | str, subset: int | str | Iterable = "ab",
+                         representations: Sequence[str] = ("m", "bel", "pl", "q"), *, layout: str = "auto",
+                         figsize: tuple[float, float] | None = None) -> tuple[Figure, np.ndarray]:
     """Fig. 2.1: one panel per representation f, highlighting the sets whose mass makes up f(A).
 
     Parameters
@@ -305,16 +474,41 @@ def plot_representations(m: MassFunction | Frame | str, subset="ab", representat
     representations : sequence of "m", "b", "bel", "pl", "q"
         With "b" the Hasse layout also draws ∅ (b counts m(∅)); the three-element triangle,
         like Fig. 2.1, never does, so there b(A) = bel(A) + m(∅) shows one term undrawn.
+    layout : {"auto", "triangle", "hasse"}
+        As :func:`draw_subsets`.
+    figsize : (float, float), optional
+        Figure size in inches (default 2.9 per panel).
 
     Returns
     -------
     (Figure, array of Axes)
+
+    Raises
+    ------
+    OptionError
+        An unknown representation or layout.
+    ShapeError
+        No representations, or a bad ``figsize``.
+    FrameError, SubsetError, FrameTooLargeError
+        As :func:`draw_subsets`.
     """
     import matplotlib.pyplot as plt
 
     mf = m if isinstance(m, MassFunction) else None
     frame = mf.frame if mf is not None else as_frame(m)
+    if frame.n > MAX_DRAWN_BITS:
+        raise FrameTooLargeError(f"drawing all subsets is for frames of at most {MAX_DRAWN_BITS} elements, got {frame.n}")
     a = frame.mask(subset)
+    representations = [representations] if isinstance(representations, str) else list(representations)
+    if not representations:
+        raise ShapeError("plot_representations needs at least one representation")
+    for rep in representations:
+        check_option(rep, REPRESENTATIONS, "representation")
+    check_option(layout, ("auto", "triangle", "hasse"), "layout")
+    if figsize is not None:
+        figsize = tuple(as_finite_array(figsize, "figsize", shape=(2,)))
+        if min(figsize) <= 0 or max(figsize) > 100:
+            raise ShapeError(f"figsize must be two sizes in (0, 100] inches, got {figsize}")
     k = len(representations)
     include_empty = "b" in representations and layout != "triangle" and frame.n != 3
     fig, axes = plt.subplots(1, k, figsize=figsize or (2.9 * k, 2.9), squeeze=False)
@@ -341,34 +535,94 @@ def plot_grouped_bars(categories: Sequence[str], series: Mapping[str, Sequence[f
                       rotate: float = 0.0) -> Axes:
     """Grouped bars: one group per category, one bar per series (in the order given).
 
-    Returns the Axes; it holds ``len(categories) * len(series)`` bar patches.
+    Parameters
+    ----------
+    categories : sequence of str
+        One group of bars per category (the x tick labels).
+    series : mapping name -> sequence of float
+        One bar per category for each series; values finite (Fractions are converted to float).
+    ax : Axes, optional
+        Where to draw (a new figure if omitted).
+    colors : mapping name -> colour, or sequence of colours, optional
+        Bar colours (a sequence is cycled).
+    width : float
+        Width of a group, in (0, 1].
+    ylabel, title : str, optional
+        Axis label and title.
+    legend : bool
+        Draw a legend when there are several series.
+    rotate : float
+        Rotation of the tick labels in degrees.
+
+    Returns
+    -------
+    Axes
+        It holds ``len(categories) * len(series)`` bar patches.
+
+    Raises
+    ------
+    ShapeError
+        No series, a series of the wrong length, non-finite values.
+    OptionError
+        A colour matplotlib does not know.
+    EBFError
+        ``ax`` not an Axes, or a bad ``width``/``rotate``.
     """
     import matplotlib.pyplot as plt
 
-    if ax is None:
-        _, ax = plt.subplots(figsize=(max(4.0, 0.45 * len(categories) * max(1, len(series)) ** 0.5 + 2), 3))
+    if isinstance(categories, str) or not isinstance(categories, Iterable):
+        raise ShapeError(f"categories must be a sequence of labels, got {type(categories).__name__}")
+    categories = [str(c) for c in categories]
+    if not isinstance(series, Mapping):
+        raise ShapeError(f"series must be a mapping name -> values, got {type(series).__name__}")
     names = list(series)
     if not names:
-        raise EBFError("plot_grouped_bars needs at least one series")
+        raise ShapeError("plot_grouped_bars needs at least one series")
+    width = check_real(width, "width", low=0, high=1, low_open=True)
+    rotate = check_real(rotate, "rotate")
+    data = {}
+    for name in names:
+        vals = series[name]
+        if isinstance(vals, str) or not isinstance(vals, Iterable):
+            raise ShapeError(f"series {name!r} must be a sequence of numbers, got {type(vals).__name__}")
+        vals = list(vals)
+        try:
+            vals = np.array([float(v) for v in vals], dtype=float) if all(isinstance(v, Fraction) for v in vals) \
+                else as_finite_array(vals, f"series {name!r}")
+        except (TypeError, ValueError) as err:
+            if isinstance(err, EBFError):
+                raise
+            raise ShapeError(f"series {name!r} must hold real numbers ({err})") from None
+        if vals.shape != (len(categories),):
+            raise ShapeError(f"series {name!r} has {vals.size} values for {len(categories)} categories")
+        data[name] = as_finite_array(vals, f"series {name!r}")
+    color_list = list(colors.values()) if isinstance(colors, Mapping) else \
+        ([] if colors is None else [colors] if isinstance(colors, str) else list(colors))
+    for c in color_list:
+        if c is not None and not is_color_like(c):
+            raise OptionError(f"unknown colour {c!r}; use a matplotlib colour name or hex string")
+    if colors is not None and not isinstance(colors, Mapping) and not color_list:
+        raise ShapeError("colors must not be empty")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(max(4.0, 0.45 * len(categories) * max(1, len(series)) ** 0.5 + 2), 3))
+    _check_ax(ax)
     x = np.arange(len(categories))
     bw = width / len(names)
     for i, name in enumerate(names):
-        vals = np.array([float(v) for v in series[name]], dtype=float)
-        if vals.shape != (len(categories),):
-            raise EBFError(f"series {name!r} has {vals.size} values for {len(categories)} categories")
+        vals = data[name]
         if isinstance(colors, Mapping):
             c = colors.get(name)
         elif colors is not None:
-            c = list(colors)[i % len(colors)]
+            c = color_list[i % len(color_list)]
         else:
             c = None
         ax.bar(x - width / 2 + (i + 0.5) * bw, vals, bw, label=str(name), color=c)
     ax.set_xticks(x)
-    ax.set_xticklabels(list(categories), rotation=rotate, ha="right" if rotate else "center")
+    ax.set_xticklabels(categories, rotation=rotate, ha="right" if rotate else "center")
     if ylabel:
-        ax.set_ylabel(ylabel)
+        ax.set_ylabel(str(ylabel))
     if title:
-        ax.set_title(title)
+        ax.set_title(str(title))
     if legend and len(names) > 1:
         if len(names) > 3:  # many series: keep the legend clear of the bars
             ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
@@ -377,23 +631,35 @@ def plot_grouped_bars(categories: Sequence[str], series: Mapping[str, Sequence[f
     return ax
 
 
-def _as_named(ms) -> dict[str, MassFunction]:
+def _as_named(ms: Any) -> dict[str, MassFunction]:
     if isinstance(ms, MassFunction):
         return {"m": ms}
     if isinstance(ms, Mapping):
-        out = dict(ms)
-    else:
+        out = {str(k): v for k, v in ms.items()}
+    elif isinstance(ms, Iterable) and not isinstance(ms, str):
         out = {f"m{i + 1}": m for i, m in enumerate(ms)}
+    else:
+        out = {}
     if not out or not all(isinstance(m, MassFunction) for m in out.values()):
-        raise EBFError("expected a MassFunction, or a mapping name -> MassFunction / a sequence of them")
+        raise MassError("expected a MassFunction, or a mapping name -> MassFunction / a sequence of them")
     frames = {m.frame for m in out.values()}
     if len(frames) != 1:
-        raise EBFError("all mass functions in one chart must be defined on the same frame")
+        raise FrameMismatchError("all mass functions in one chart must be defined on the same frame")
     return out
 
 
-def plot_masses(ms, ax: Axes | None = None, *, subsets: str | Sequence = "all", representation: str = "m",
-                include_empty: bool = True, **kwargs) -> Axes:
+def _masks(frame: Frame, subsets: Any) -> list[int]:
+    if isinstance(subsets, str) or not isinstance(subsets, Iterable):
+        raise SubsetError(f"subsets must be one of the keywords or a sequence of subsets, got {subsets!r}")
+    return [frame.mask(x) for x in subsets]
+
+
+_BAR_OPTIONS = ("colors", "width", "ylabel", "title", "legend", "rotate")
+
+
+def plot_masses(ms: MassFunction | Mapping[str, MassFunction] | Sequence[MassFunction], ax: Axes | None = None, *,
+                subsets: str | Sequence = "all", representation: str = "m", include_empty: bool = True,
+                **kwargs: Any) -> Axes:
     """Bar chart of one or several mass functions (or of their b, bel, pl, q) over subsets.
 
     Parameters
@@ -413,9 +679,25 @@ def plot_masses(ms, ax: Axes | None = None, *, subsets: str | Sequence = "all", 
     Returns
     -------
     Axes with ``len(subsets) * len(ms)`` bars.
+
+    Raises
+    ------
+    MassError
+        ``ms`` holds something else than mass functions.
+    FrameMismatchError
+        Mass functions on different frames.
+    OptionError
+        An unknown representation or keyword argument.
+    FrameTooLargeError
+        ``subsets="all"`` on more than 6 elements.
+    SubsetError
+        A subset that cannot be read.
     """
     named = _as_named(ms)
     frame = next(iter(named.values())).frame
+    check_option(representation, REPRESENTATIONS, "representation")
+    for key in kwargs:
+        check_option(key, _BAR_OPTIONS, "keyword argument")
     if subsets == "all":
         if frame.n > MAX_BAR_BITS:
             raise FrameTooLargeError(f"a bar for each of the 2^{frame.n} subsets is unreadable; use subsets='focal'")
@@ -423,12 +705,10 @@ def plot_masses(ms, ax: Axes | None = None, *, subsets: str | Sequence = "all", 
     elif subsets == "focal":
         masks = sorted({int(x) for m in named.values() for x in m.masks}, key=lambda x: (x.bit_count(), x))
     else:
-        masks = [frame.mask(s) for s in subsets]
+        masks = _masks(frame, subsets)
     if representation == "m":
         values = {k: [m[x] for x in masks] for k, m in named.items()}
     else:
-        if representation not in ("b", "bel", "pl", "q"):
-            raise EBFError(f"unknown representation {representation!r}; choose m, b, bel, pl or q")
         values = {k: [getattr(m, representation)(x) for x in masks] for k, m in named.items()}
     if len(named) == 1 and "colors" not in kwargs:
         kwargs["colors"] = [REPRESENTATION_COLORS.get(representation, None)]
@@ -436,13 +716,38 @@ def plot_masses(ms, ax: Axes | None = None, *, subsets: str | Sequence = "all", 
     return plot_grouped_bars([subset_label(frame, x) for x in masks], values, ax, **kwargs)
 
 
-def plot_belief_intervals(ms, ax: Axes | None = None, *, subsets: str | Sequence = "nonempty", betp: bool = True,
+def plot_belief_intervals(ms: MassFunction | Mapping[str, MassFunction] | Sequence[MassFunction],
+                          ax: Axes | None = None, *, subsets: str | Sequence = "nonempty", betp: bool = True,
                           title: str | None = None) -> Axes:
     """The interval [bel(A), pl(A)] of every subset, for one or several mass functions.
 
     A thick bar spans bel(A)…pl(A) (Eq. 2.6, 2.14); a dot marks BetP(A) = Σ_{a∈A} BetP(a)
-    (Eq. 2.83), which always lies inside (Eq. 2.9, 2.16). Returns the Axes: one bar and, with
-    ``betp``, one dot per (subset, mass function).
+    (Eq. 2.83), which always lies inside (Eq. 2.9, 2.16) for a normalized mass function.
+
+    Parameters
+    ----------
+    ms : MassFunction, mapping name -> MassFunction, or sequence of MassFunction
+        All on one frame.
+    ax : Axes, optional
+        Where to draw (a new figure if omitted).
+    subsets : "nonempty", "all" or a sequence of subsets
+        ``nonempty``/``all``: every non-empty subset / every subset (frames of at most 6 elements).
+    betp : bool
+        Mark BetP(A) (needs normalized mass functions, see :func:`ebf.pignistic`).
+    title : str, optional
+        Panel title.
+
+    Returns
+    -------
+    Axes
+        One bar and, with ``betp``, one dot per (subset, mass function).
+
+    Raises
+    ------
+    MassError, FrameMismatchError, FrameTooLargeError, SubsetError
+        As :func:`plot_masses`.
+    EBFError
+        ``ax`` not an Axes (and whatever :func:`ebf.pignistic` raises for ``betp``).
     """
     import matplotlib.pyplot as plt
     from ..decision import pignistic_vector
@@ -454,9 +759,11 @@ def plot_belief_intervals(ms, ax: Axes | None = None, *, subsets: str | Sequence
             raise FrameTooLargeError(f"an interval for each of the 2^{frame.n} subsets is unreadable; list the subsets")
         masks = subsets_by_size(frame, include_empty=subsets == "all")
     else:
-        masks = [frame.mask(s) for s in subsets]
+        masks = _masks(frame, subsets)
+    bet_vectors = {name: pignistic_vector(m).astype(float) for name, m in named.items()} if betp else {}
     if ax is None:
         _, ax = plt.subplots(figsize=(max(4.0, 0.5 * len(masks) * len(named) ** 0.5 + 2), 3))
+    _check_ax(ax)
     k = len(named)
     width = 0.8 / k
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -469,7 +776,7 @@ def plot_belief_intervals(ms, ax: Axes | None = None, *, subsets: str | Sequence
         # caps at both ends, so that a point interval (bel = pl) stays visible
         ax.hlines(np.concatenate((lo, hi)), np.tile(pos - width * 0.4, 2), np.tile(pos + width * 0.4, 2), color=color, linewidth=2)
         if betp:
-            p = pignistic_vector(m).astype(float)
+            p = bet_vectors[name]
             bet = np.array([sum(p[j] for j in range(frame.n) if x >> j & 1) for x in masks])
             ax.plot(pos, bet, "o", color=REPRESENTATION_COLORS["BetP"], markersize=4,
                     label="BetP" if i == 0 else None)
@@ -478,27 +785,48 @@ def plot_belief_intervals(ms, ax: Axes | None = None, *, subsets: str | Sequence
     ax.set_ylim(-0.02, 1.05)
     ax.set_ylabel("belief … plausibility")
     if title:
-        ax.set_title(title)
+        ax.set_title(str(title))
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
     return ax
 
 
 # -- summaries ---------------------------------------------------------------------------------------
 
-def uncertainty_summary(m: MassFunction, base: float = 2) -> dict[str, float]:
+def uncertainty_summary(m: MassFunction, base: float = 2) -> dict[str, float | None]:
     """The measures of Sect. 2.8 for one normalized mass function, in bits by default.
 
-    Keys: ``GH`` (generalized Hartley, Eq. 2.87), ``H(BetP)`` (pignistic entropy, Eq. 2.89),
-    ``AU`` (aggregate uncertainty, Eq. 2.88), ``H`` (Shannon entropy of m, Eq. 2.85 — only
-    for a Bayesian m, NaN otherwise) and ``HL(Θ)`` = log |Θ| (Hartley's measure of Θ, Eq. 2.86,
-    the largest value any of them can take).
+    Parameters
+    ----------
+    m : MassFunction
+        Normalized (m(∅) = 0).
+    base : float
+        Base of the logarithms (2: bits, e: nats), finite, > 0 and ≠ 1.
+
+    Returns
+    -------
+    dict
+        ``GH`` (generalized Hartley, Eq. 2.87), ``H(BetP)`` (pignistic entropy, Eq. 2.89),
+        ``AU`` (aggregate uncertainty, Eq. 2.88), ``H`` (Shannon entropy of m, Eq. 2.85 — only
+        for a Bayesian m, None otherwise: it is not defined) and ``HL(Θ)`` = log |Θ| (Hartley's
+        measure of Θ, Eq. 2.86, the largest value any of them can take).
+
+    Raises
+    ------
+    MassError
+        ``m`` is not a MassFunction (or is unnormalized, from the measures themselves).
+    EBFError
+        A bad ``base``.
     """
     from ..uncertainty import aggregate_uncertainty, generalized_hartley, hartley, pignistic_entropy, shannon_entropy
 
+    if not isinstance(m, MassFunction):
+        raise MassError(f"expected an ebf.MassFunction, got {type(m).__name__}")
+    base = check_real(base, "base", low=0, low_open=True)
+    if base == 1:
+        raise EBFError("the base of a logarithm cannot be 1; use 2 (bits) or math.e (nats)")
+    h: float | None = None
     if m.is_bayesian:
         h = shannon_entropy([m[1 << i] for i in range(m.frame.n)], base)
-    else:
-        h = float("nan")
     return {
         "H": h,
         "GH": generalized_hartley(m, base),
@@ -509,7 +837,30 @@ def uncertainty_summary(m: MassFunction, base: float = 2) -> dict[str, float]:
 
 
 def figure_png(fig: Figure, dpi: int = 90) -> bytes:
-    """The figure as PNG bytes (for an ``ipywidgets.Image`` or an inline ``<img>``)."""
+    """The figure as PNG bytes (for an ``ipywidgets.Image`` or an inline ``<img>``).
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+        The figure to render (cropped to its content).
+    dpi : int
+        Resolution, 1 to 600.
+
+    Returns
+    -------
+    bytes
+        A PNG file.
+
+    Raises
+    ------
+    EBFError
+        ``fig`` is not a Figure, or a bad ``dpi``.
+    """
+    if not isinstance(fig, Figure):
+        raise EBFError(f"fig must be a matplotlib Figure, got {type(fig).__name__}")
+    dpi = check_count(dpi, "dpi", 1)
+    if dpi > 600:
+        raise EBFError(f"dpi must be at most 600, got {dpi}")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     return buf.getvalue()
@@ -563,9 +914,11 @@ def _explorer_class():
             self.subsets = subsets_by_size(frame, include_empty=False)
             init = {frame.full: 1.0}
             if weights is not None:
-                init = {frame.mask(k): float(v) for k, v in weights.items()}
+                if not isinstance(weights, Mapping):
+                    raise MassError(f"explorer weights must be a mapping subset -> weight, got {type(weights).__name__}")
+                init = {frame.mask(k): check_real(v, "an explorer weight") for k, v in weights.items()}
                 if any(v < 0 for v in init.values()):
-                    raise EBFError("explorer weights must be >= 0")
+                    raise MassError("explorer weights must be >= 0")
             top = max(1.0, max(init.values(), default=1.0))
             self.sliders = {
                 x: widgets.FloatSlider(value=init.get(x, 0.0), min=0.0, max=top, step=step, description=subset_label(frame, x),
@@ -634,7 +987,7 @@ def _explorer_class():
 _EXPLORER = None
 
 
-def mass_explorer(frame: Frame | str = "abc", weights: Mapping | None = None, step: float = 0.05):
+def mass_explorer(frame: Frame | str = "abc", weights: Mapping | None = None, step: float = 0.05) -> "MassExplorer":
     """An ipywidgets explorer of a mass function on a small frame (Sect. 2.1, 2.7, 2.8).
 
     One slider per non-empty subset sets its *unnormalized* weight; the mass function is the
@@ -657,8 +1010,20 @@ def mass_explorer(frame: Frame | str = "abc", weights: Mapping | None = None, st
     MassExplorer
         An ``ipywidgets.VBox`` with ``.sliders`` (mask -> slider), ``.table`` (HTML),
         ``.image`` (PNG), ``.mass_function`` and ``.update()``.
+
+    Raises
+    ------
+    FrameTooLargeError
+        More than 4 elements.
+    MassError
+        Negative or non-numeric weights.
+    EBFError
+        A ``step`` that is not a finite number in (0, 1].
+    FrameError, SubsetError
+        A frame or a weight's subset that cannot be read.
     """
     global _EXPLORER
+    step = check_real(step, "step", low=0, high=1, low_open=True)
     frame = as_frame(frame)
     if frame.n > 4:
         raise FrameTooLargeError(f"the explorer has one slider per non-empty subset; {2 ** frame.n - 1} is too many (at most 4 elements)")

@@ -190,7 +190,7 @@ def test_plot_belief_intervals_match_bel_pl_betp():
 
 def test_uncertainty_summary():
     v = plotting.uncertainty_summary(MassFunction.vacuous(F))
-    assert math.isnan(v["H"]) and all(math.isclose(v[k], math.log2(3)) for k in ("GH", "H(BetP)", "AU", "HL(Θ)"))
+    assert v["H"] is None and all(math.isclose(v[k], math.log2(3)) for k in ("GH", "H(BetP)", "AU", "HL(Θ)"))
     p = plotting.uncertainty_summary(MassFunction.bayesian(F, [Fr(1, 2), Fr(1, 4), Fr(1, 4)]))
     assert math.isclose(p["H"], 1.5) and math.isclose(p["AU"], 1.5) and p["GH"] == 0
 
