@@ -50,6 +50,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "REPRESENTATION_COLORS",
+    "REPRESENTATIONS",
     "subset_label",
     "subsets_by_size",
     "contributing_sets",
