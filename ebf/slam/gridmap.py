@@ -671,7 +671,8 @@ def _weights(e: Any, o: Any, f: Any, t: Any, name: str) -> tuple[Any, Any, Any]:
             "dogmatic cell(s); discount them first (the sonar inverse model keeps m(Θ) >= ε_r > 0)"
         )
     qo, qf = o + t, f + t
-    return qo * qf / t, t / qo, t / qf  # w(∅), w(o), w(¬o); t/qo <= 1 exactly in floating point
+    with np.errstate(over="ignore"):  # w(∅) overflows for m(Θ) below ~1e-308: AccuracyError in _cautious
+        return qo * qf / t, t / qo, t / qf  # w(∅), w(o), w(¬o); t/qo <= 1 exactly in floating point
 
 
 def _cautious(c1: Channels, c2: Channels) -> Channels:

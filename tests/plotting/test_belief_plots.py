@@ -221,3 +221,25 @@ def test_mass_explorer_updates():
         plotting.mass_explorer("abcde")
     with pytest.raises(ebf.EBFError, match=">= 0"):
         plotting.mass_explorer("ab", weights={"a": -1})
+
+
+def test_bad_options_are_named_errors():
+    """Issue 11: unknown representations/layouts are OptionError, mismatched frames FrameMismatchError,
+    bad series ShapeError (all used to be the bare EBFError or a matplotlib/numpy exception)."""
+    fig, ax = plt.subplots()
+    with pytest.raises(ebf.OptionError):
+        plotting.contributing_sets(F, "a", "mass")
+    with pytest.raises(ebf.OptionError):
+        plotting.draw_subsets(ax, F, layout="circle")
+    with pytest.raises(ebf.OptionError):
+        plotting.draw_subsets(ax, F, color="no-such-colour")
+    with pytest.raises(ebf.OptionError):
+        plotting.plot_masses(M, ax, bogus=1)                          # was a TypeError
+    with pytest.raises(ebf.FrameMismatchError):
+        plotting.plot_masses({"a": M, "b": MassFunction.vacuous(Frame("ab"))}, ax)
+    with pytest.raises(ebf.ShapeError):
+        plotting.plot_grouped_bars(["a"], {"s": [float("nan")]}, ax)  # was drawn silently
+    with pytest.raises(ebf.ShapeError):
+        plotting.html_table(["a", "b"], [[1]])
+    with pytest.raises(ebf.EBFError, match="base"):
+        plotting.uncertainty_summary(M, base=1)

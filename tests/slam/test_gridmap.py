@@ -172,3 +172,74 @@ def test_repeated_updates_stay_normalized_and_conjunctive_matches_dempster():
         assert abs(d.sum() - 1) < 1e-13
     assert 0 < c[0, 1:].sum() < 1e-30 and 1 - c[0, ebf.slam.EMPTY] < 1e-15   # 1 − m(∅) is all rounding, the masses are not
     np.testing.assert_allclose(ebf.slam.normalized_cells(c), d, rtol=1e-10, atol=0)
+
+
+# -- issue 11: no silent wrong answer from bad cells --------------------------------------------------
+
+BAD_CELLS = {
+    "NaN": [[0.0, np.nan, 0.5, 0.5]],
+    "sum 2": [[0.0, 1.0, 0.5, 0.5]],
+    "negative": [[0.0, -0.5, 0.5, 1.0]],
+    "inf": [[0.0, np.inf, 0.0, 0.0]],
+}
+
+
+@pytest.mark.parametrize("kind", sorted(BAD_CELLS))
+@pytest.mark.parametrize("rule", ebf.slam.RULES)
+def test_combine_cells_refuses_invalid_cells(kind, rule):
+    """Issue 11: combine_cells accepted NaN cells and cells summing to 2 (check_cells was not called)."""
+    bad, good = np.array(BAD_CELLS[kind]), ebf.slam.vacuous_map(1)
+    for args in ((bad, good), (good, bad)):
+        with pytest.raises(ebf.MassError):
+            ebf.slam.combine_cells(*args, rule)
+        with pytest.raises(ebf.MassError):
+            ebf.slam.combine_channels(tuple(args[0].T), tuple(args[1].T), rule)
+
+
+@pytest.mark.parametrize("fn", [ebf.slam.normalized_cells, ebf.slam.pignistic_occupancy, ebf.slam.pignistic_cells,
+                                ebf.slam.plausibility_cells, ebf.slam.map_to_rgb])
+def test_views_refuse_invalid_cells(fn):
+    for bad in BAD_CELLS.values():
+        with pytest.raises(ebf.MassError):
+            fn(np.array(bad))
+    with pytest.raises(ebf.ShapeError):
+        fn(np.array([["a", "b", "c", "d"]]))
+    with pytest.raises(ebf.MassError):
+        ebf.slam.normalize_channels(tuple(np.array(BAD_CELLS["sum 2"]).T), "vacuous")
+
+
+def test_options_and_shapes_are_named_errors():
+    m = ebf.slam.vacuous_map(2)
+    with pytest.raises(ebf.OptionError):
+        ebf.slam.normalized_cells(m, "ignore")
+    with pytest.raises(ebf.OptionError):
+        ebf.slam.combine_channels(tuple(m.T), tuple(m.T), "mean")
+    with pytest.raises(ebf.ShapeError, match="broadcast"):
+        ebf.slam.combine_cells(ebf.slam.vacuous_map(3), m)
+    with pytest.raises(ebf.ShapeError):
+        ebf.slam.combine_cells(m > 0, m)                      # booleans are not masses
+    with pytest.raises(ebf.FrameMismatchError):
+        ebf.slam.cell_from_mass_function(ebf.MassFunction.vacuous(ebf.Frame("ab")))
+    with pytest.raises(ebf.MassError, match="normalized"):
+        ebf.slam.combine_cells([[0.2, 0.3, 0.1, 0.4]], m[:1], "dubois_prade")   # was silently Yager's rule
+
+
+def test_dempster_on_underflowing_products_is_not_a_total_conflict():
+    """Inputs whose m(∅) is within rounding of 1: the conjunctive products underflow to 0, which read
+    as total conflict; Dempster's rule equals the rule on the normalized inputs, (0, 1, 0, 0) here."""
+    a = np.array([[1.0, 1e-200, 0.0, 0.0]])          # sums to 1 in floating point; normalized: m(o) = 1
+    b = np.array([[1.0, 0.0, 0.0, 1e-200]])          # normalized: vacuous
+    np.testing.assert_array_equal(ebf.slam.dempster_cells(a, b), [[0.0, 1.0, 0.0, 0.0]])
+    np.testing.assert_array_equal(ebf.slam.dempster_cells(a, b, "vacuous"), [[0.0, 1.0, 0.0, 0.0]])
+    # subnormal 1 − m(∅): normalized by division, not reported as total conflict
+    c = np.array([[1.0, 3e-310, 1e-310, 0.0]])
+    np.testing.assert_allclose(ebf.slam.normalized_cells(c, "raise"), [[0.0, 0.75, 0.25, 0.0]], rtol=1e-9)
+    # a real total conflict still is one
+    with pytest.raises(ebf.TotalConflictError):
+        ebf.slam.dempster_cells([[0, 1.0, 0, 0]], [[0, 0, 1.0, 0]])
+
+
+def test_cautious_weight_overflow_is_an_accuracy_error():
+    tiny = np.array([[0.0, 0.5, 0.5 - 1e-320, 1e-320]])     # w(∅) = q(o) q(¬o) / m(Θ) overflows
+    with pytest.raises(ebf.AccuracyError):
+        ebf.slam.cautious_cells(tiny, tiny)

@@ -101,3 +101,57 @@ def test_sample_paths_spread_grows_with_time():
         ebf.slam.sample_paths(np.zeros(2), np.zeros((3, 2)), dt, model, 2, np.random.default_rng(0))
     with pytest.raises(ebf.EBFError, match=r"shape \(T, 2\)"):
         ebf.slam.sample_paths(np.zeros(3), np.zeros((2, 3)), dt, model, 2, np.random.default_rng(0))  # 3 columns, not (v, ω)
+
+
+# -- issue 11: NaN/inf poses or controls, bad dt, controls of the wrong shape ---------------------------
+
+@pytest.mark.parametrize("pose", [[np.nan, 0, 0], [0, np.inf, 0], [0, 0, -np.inf]])
+def test_non_finite_poses_are_refused(pose):
+    rng = np.random.default_rng(0)
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        motion_g(pose, [1.0, 0.0], 0.1)
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        sample_motion(np.array([pose] * 2), [1.0, 0.0], 0.1, MotionModel(), rng)
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        ebf.slam.sample_paths(pose, np.zeros((2, 2)), 0.1, MotionModel(), 2, rng)
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        motion_density(pose, [0, 0, 0], [1.0, 0.0], 0.1, MotionModel())
+
+
+@pytest.mark.parametrize("control", [[np.nan, 0.0], [0.0, np.inf]])
+def test_non_finite_controls_are_refused(control):
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        motion_g([0, 0, 0], control, 0.1)
+    with pytest.raises(ebf.ShapeError, match="finite"):
+        ebf.slam.sample_paths(np.zeros(3), [control], 0.1, MotionModel(), 2, np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("control", [np.zeros((2, 3)), np.zeros(3), np.zeros((3, 1))])
+def test_controls_of_the_wrong_shape_are_refused(control):
+    """A (2, 3) array is not three controls, and (3,) is not one: ShapeError, not a numpy crash."""
+    with pytest.raises(ebf.ShapeError, match=r"\(v, ω\)"):
+        motion_g(np.zeros((2, 3)), control, 0.1)
+    with pytest.raises(ebf.ShapeError, match=r"\(v, ω\)"):
+        sample_motion(np.zeros((2, 3)), control, 0.1, MotionModel(), np.random.default_rng(0))
+    with pytest.raises(ebf.ShapeError, match="do not broadcast"):
+        motion_g(np.zeros((2, 3)), np.zeros((4, 2)), 0.1)
+
+
+@pytest.mark.parametrize("dt", [-0.1, np.nan, np.inf, "0.1", None])
+def test_bad_time_steps_are_refused(dt):
+    with pytest.raises(ebf.EBFError, match="dt"):
+        motion_g([0, 0, 0], [1.0, 0.0], dt)
+    with pytest.raises(ebf.EBFError, match="dt"):
+        MotionModel().covariance(dt)
+    with pytest.raises(ebf.EBFError, match="dt"):
+        sample_motion(np.zeros((2, 3)), [1.0, 0.0], dt, MotionModel(), np.random.default_rng(0))
+
+
+def test_bad_models_and_angles_are_refused():
+    with pytest.raises(ebf.EBFError, match="sigma_phi"):
+        MotionModel(sigma_phi=np.nan)
+    with pytest.raises(ebf.EBFError, match="MotionModel"):
+        sample_motion(np.zeros((2, 3)), [1.0, 0.0], 0.1, (0.1, 0.1, 0.1), np.random.default_rng(0))
+    with pytest.raises(ebf.ShapeError):
+        wrap_angle([0.0, np.nan])
+    assert wrap_angle(-1e-17) == pytest.approx(0.0, abs=1e-16) and -np.pi <= wrap_angle(-np.pi) < np.pi
