@@ -311,8 +311,8 @@ def check_cells(m: ArrayLike, name: str = "cells") -> np.ndarray:
     return arr
 
 
-def _checked_channels(c: Any, name: str) -> Channels:
-    """:func:`check_cells` on four channels (arrays of a common broadcast shape, or scalars)."""
+def _checked_channels(c: Any, name: str) -> tuple[Channels, tuple[int, ...]]:
+    """:func:`check_cells` on four channels (arrays of a common broadcast shape, or scalars), and that shape."""
     try:
         parts = tuple(c)
     except TypeError:
@@ -327,21 +327,19 @@ def _checked_channels(c: Any, name: str) -> Channels:
         raise ShapeError(f"the four channels of {name} have shapes {e.shape}, {o.shape}, {f.shape}, {t.shape}, "
                          "which do not broadcast") from None
     if shape and min(shape) == 0:
-        return e, o, f, t
+        return (e, o, f, t), shape
     # one temporary, updated in place (this runs on the SLAM filter's hot path); NaN or inf in any
     # channel makes the sum test fail, negative masses need their own test
     s = np.add(e, o, out=np.empty(shape))
     s += f
     s += t
-    s -= 1
-    np.abs(s, out=s)
-    if not s.max() <= _SUM_TOL:
+    if not (s.min() >= 1 - _SUM_TOL and s.max() <= 1 + _SUM_TOL):
         if not all(np.all(np.isfinite(x)) for x in (e, o, f, t)):
             raise MassError(f"{name} contain NaN or inf masses")
         raise MassError(_worst_cell_message(name, e + o + f + t) + "; normalize the cells first")
     if min(x.min() for x in (e, o, f, t)) < 0:
         raise MassError(f"{name} contain negative masses")
-    return e, o, f, t
+    return (e, o, f, t), shape
 
 
 def _cells_pair(m1: Any, m2: Any) -> tuple[Channels, Channels]:
@@ -520,7 +518,7 @@ def normalize_channels(c: Channels, on_total_conflict: str) -> Channels:
         A cell in total conflict with ``on_total_conflict="raise"``.
     """
     check_option(on_total_conflict, TOTAL_CONFLICT_OPTIONS, "on_total_conflict")
-    return _normalize(_checked_channels(c, "the cells"), on_total_conflict)
+    return _normalize(_checked_channels(c, "the cells")[0], on_total_conflict)
 
 
 def normalized_cells(m: ArrayLike, on_total_conflict: str = "vacuous") -> np.ndarray:
@@ -870,9 +868,9 @@ def combine_channels(c1: Channels, c2: Channels, rule: str = "conjunctive") -> C
         As :func:`combine_cells`.
     """
     fn = _KERNELS[check_option(rule, RULES, "rule")]
-    a, b = _checked_channels(c1, "the first cells"), _checked_channels(c2, "the second cells")
+    (a, shape_a), (b, shape_b) = _checked_channels(c1, "the first cells"), _checked_channels(c2, "the second cells")
     try:
-        np.broadcast_shapes(*(np.shape(x) for x in (*a, *b)))
+        np.broadcast_shapes(shape_a, shape_b)
     except ValueError:
         raise ShapeError("the channels of the two sets of cells do not broadcast against each other") from None
     return fn(a, b)
