@@ -78,15 +78,16 @@ def plot_map_components(axes: Sequence[Axes], m: ArrayLike, grid: GridSpec, path
     Raises
     ------
     ShapeError, MassError
-        An invalid map, a map of another shape than the grid, a path that is not finite (T, ≥2).
+        An invalid map, a map of another shape than the grid, a path that is not finite (T, ≥2),
+        or not four Axes.
     EBFError
-        Not four Axes, or a ``grid`` that is not a GridSpec.
+        An ``axes`` entry that is not an Axes, or a ``grid`` that is not a GridSpec.
     """
     cells = _checked_map(m, grid)
     p = _checked_path(path)
     panels = list(axes) if not isinstance(axes, Axes) else [axes]
     if len(panels) != 4:
-        raise EBFError(f"plot_map_components draws four panels (m on {{o}}, {{¬o}}, Θ, ∅); got {len(panels)} axes")
+        raise ShapeError(f"plot_map_components draws four panels (m on {{o}}, {{¬o}}, Θ, ∅); got {len(panels)} axes")
     for i, ax in enumerate(panels):
         _checked_axes(ax, f"axes[{i}]")
     for ax, comp in zip(panels, (OCC, FREE, THETA, EMPTY)):

@@ -49,7 +49,7 @@ def wrap_angle(a: ArrayLike) -> np.ndarray:
     [-3.141592653589793, -1.5707963267948966]
     """
     out = (as_finite_array(a, "the angles") + np.pi) % (2 * np.pi) - np.pi
-    return np.where(out >= np.pi, -np.pi, out)  # (−π + π) % 2π can round to 2π for tiny negative inputs
+    return np.where(out >= np.pi, -np.pi, out)[()]  # (a + π) % 2π can round up to 2π for tiny negative a
 
 
 @dataclass(frozen=True)
