@@ -337,8 +337,9 @@ def cone_rows(geom: ConeGeometry, width: int) -> tuple[np.ndarray, np.ndarray, n
         raise ShapeError(f"geom.order must be an (n, w) integer array, got shape {order.shape}, dtype {order.dtype}")
     n, w = order.shape
     n_in = np.asarray(geom.n_in)
+    used = order[:, :min(width, w)]                 # only the positions gathered below are checked
     if n_in.shape != (n,) or any(np.shape(a) != (n * w,) for a in (geom.flat, geom.d, geom.bearing)) or \
-            (order.size and (order.min() < 0 or order.max() >= w)) or (n and (n_in.min() < 0 or n_in.max() > w)):
+            (used.size and (used.min() < 0 or used.max() >= w)) or (n and (n_in.min() < 0 or n_in.max() > w)):
         raise ShapeError("geom is not a consistent ConeGeometry (use the one cone_geometry returns)")
     width = min(width, w)
     gather = geom.order[:, :width] + (np.arange(n) * w)[:, None]

@@ -328,18 +328,41 @@ def _checked_channels(c: Any, name: str) -> tuple[Channels, tuple[int, ...]]:
                          "which do not broadcast") from None
     if shape and min(shape) == 0:
         return (e, o, f, t), shape
-    # one temporary, updated in place (this runs on the SLAM filter's hot path); NaN or inf in any
-    # channel makes the sum test fail, negative masses need their own test
-    s = np.add(e, o, out=np.empty(shape))
-    s += f
-    s += t
+    # this runs on the SLAM filter's hot path: where the channels are the columns of one (..., 4)
+    # array (as the filter's are), one matrix-vector product sums them; else one temporary,
+    # updated in place. NaN or inf in any channel makes the sum test fail; negative masses need
+    # their own test
+    cells = _columns_of_one_array(e, o, f, t)
+    if cells is not None:
+        s = cells.reshape(-1, 4) @ _ONES4
+    else:
+        s = np.add(e, o, out=np.empty(shape))
+        s += f
+        s += t
     if not (s.min() >= 1 - _SUM_TOL and s.max() <= 1 + _SUM_TOL):
         if not all(np.all(np.isfinite(x)) for x in (e, o, f, t)):
             raise MassError(f"{name} contain NaN or inf masses")
         raise MassError(_worst_cell_message(name, e + o + f + t) + "; normalize the cells first")
-    if min(x.min() for x in (e, o, f, t)) < 0:
+    if (cells.min() if cells is not None else min(x.min() for x in (e, o, f, t))) < 0:
         raise MassError(f"{name} contain negative masses")
     return (e, o, f, t), shape
+
+
+_ONES4 = np.ones(4)
+
+
+def _columns_of_one_array(e: np.ndarray, o: np.ndarray, f: np.ndarray, t: np.ndarray) -> np.ndarray | None:
+    """The read-only (..., 4) view whose last axis holds e, o, f, t, if they are consecutive float64
+    columns of one array (``m[..., 0]``, …, ``m[..., 3]``); None otherwise. Every element of the view
+    is an element of one of the four channels, so it reads no memory outside them."""
+    if e.ndim == 0 or not (e.dtype == o.dtype == f.dtype == t.dtype == np.float64) or \
+            not (e.shape == o.shape == f.shape == t.shape) or not (e.strides == o.strides == f.strides == t.strides):
+        return None
+    p = [x.__array_interface__["data"][0] for x in (e, o, f, t)]
+    if (p[1] - p[0], p[2] - p[0], p[3] - p[0]) != (8, 16, 24):
+        return None
+    cells = np.lib.stride_tricks.as_strided(e, e.shape + (4,), e.strides + (8,), writeable=False)
+    return cells if cells.flags.c_contiguous else None   # (then reshape(-1, 4) is a view, not a copy)
 
 
 def _cells_pair(m1: Any, m2: Any) -> tuple[Channels, Channels]:

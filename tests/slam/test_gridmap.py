@@ -243,3 +243,27 @@ def test_cautious_weight_overflow_is_an_accuracy_error():
     tiny = np.array([[0.0, 0.5, 0.5 - 1e-320, 1e-320]])     # w(∅) = q(o) q(¬o) / m(Θ) overflows
     with pytest.raises(ebf.AccuracyError):
         ebf.slam.cautious_cells(tiny, tiny)
+
+
+def test_channel_checks_on_columns_of_one_array_and_on_separate_arrays_agree():
+    """The channel check has a fast path for the columns of one (..., 4) array (the SLAM filter's
+    layout) and a general one; both accept the same valid cells and refuse the same invalid ones."""
+    rng = np.random.default_rng(11)
+    good = random_cells(rng, 50)
+    for m in [good] + [np.vstack([good, bad]) for bad in BAD_CELLS.values()]:
+        views = tuple(m[:, i] for i in range(4))                  # columns of one array: fast path
+        copies = tuple(np.ascontiguousarray(c) for c in views)     # separate arrays: general path
+        outcomes = []
+        for chan in (views, copies):
+            try:
+                outcomes.append(np.stack(ebf.slam.normalize_channels(chan, "vacuous"), -1))
+            except ebf.EBFError as err:
+                outcomes.append(type(err))
+        if isinstance(outcomes[0], type):
+            assert outcomes[0] is outcomes[1] is ebf.MassError
+        else:
+            np.testing.assert_array_equal(outcomes[0], outcomes[1])
+    # a reversed or shifted set of columns is not mistaken for the (..., 4) layout
+    m = np.vstack([good, BAD_CELLS["negative"]])
+    with pytest.raises(ebf.MassError):
+        ebf.slam.combine_channels(tuple(m[:, i] for i in (3, 2, 1, 0)), tuple(good[:1].T), "conjunctive")
