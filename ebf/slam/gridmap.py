@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import AccuracyError, DogmaticError, FrameMismatchError, MassError, ShapeError, TotalConflictError
+from ..errors import AccuracyError, DogmaticError, EBFError, FrameMismatchError, MassError, ShapeError, TotalConflictError
 from ..frame import Frame
 from ..mass import MassFunction
 from ..validation import as_finite_array, check_option, check_real
@@ -513,7 +513,7 @@ def _normalize(c: Channels, on_total_conflict: str) -> Channels:
     return np.zeros_like(o), o, f, t
 
 
-def normalize_channels(c: Channels, on_total_conflict: str) -> Channels:
+def normalize_channels(c: Channels, on_total_conflict: str, *, check: bool = True) -> Channels:
     """:func:`normalized_cells` on cells given as four channels (m(∅), m(o), m(¬o), m(Θ)) (Eq. 2.4).
 
     The channel form of the SLAM filter's hot path (Sect. 4.4.2 localizes on normalized maps);
@@ -525,6 +525,10 @@ def normalize_channels(c: Channels, on_total_conflict: str) -> Channels:
         The channels, arrays of broadcastable shapes or scalars.
     on_total_conflict : {"raise", "vacuous"}
         What a cell with m(∅) = 1 becomes: an error, or the vacuous cell.
+    check : bool
+        Check the channels (default). ``False`` skips the check (a few passes over the cells) for
+        channels the caller knows to be valid cells, e.g. maps it built with these rules itself;
+        invalid channels then give invalid results.
 
     Returns
     -------
@@ -541,7 +545,15 @@ def normalize_channels(c: Channels, on_total_conflict: str) -> Channels:
         A cell in total conflict with ``on_total_conflict="raise"``.
     """
     check_option(on_total_conflict, TOTAL_CONFLICT_OPTIONS, "on_total_conflict")
-    return _normalize(_checked_channels(c, "the cells")[0], on_total_conflict)
+    return _normalize(_checked_channels(c, "the cells")[0] if check else _trusted(c), on_total_conflict)
+
+
+def _trusted(c: Any) -> Channels:
+    try:
+        e, o, f, t = c
+    except (TypeError, ValueError):
+        raise ShapeError("cells given as channels must be four arrays (m(∅), m(o), m(¬o), m(Θ))") from None
+    return e, o, f, t
 
 
 def normalized_cells(m: ArrayLike, on_total_conflict: str = "vacuous") -> np.ndarray:
@@ -864,7 +876,8 @@ _KERNELS = {
 }
 
 
-def combine_channels(c1: Channels, c2: Channels, rule: str = "conjunctive") -> Channels:
+def combine_channels(c1: Channels, c2: Channels, rule: str = "conjunctive", *,
+                     check: tuple[bool, bool] | bool = True) -> Channels:
     """:func:`combine_cells` on cells given as channel tuples (m(∅), m(o), m(¬o), m(Θ)) of arrays.
 
     The form of the SLAM filter's hot path (map update, Eq. 4.19): the same formulas, without
@@ -877,6 +890,10 @@ def combine_channels(c1: Channels, c2: Channels, rule: str = "conjunctive") -> C
         The channels of the two sets of cells, arrays of broadcastable shapes or scalars.
     rule : str
         One of :data:`RULES`.
+    check : bool or (bool, bool)
+        Check the channels of both sets of cells (default), or of each: ``(False, True)`` trusts
+        ``c1`` (e.g. a map the caller built with these rules) and checks ``c2`` (the new evidence).
+        Trusted invalid channels give invalid results.
 
     Returns
     -------
@@ -891,6 +908,16 @@ def combine_channels(c1: Channels, c2: Channels, rule: str = "conjunctive") -> C
         As :func:`combine_cells`.
     """
     fn = _KERNELS[check_option(rule, RULES, "rule")]
+    check1, check2 = (check, check) if isinstance(check, (bool, np.bool_)) else tuple(check)
+    if not (check1 and check2):
+        a = _checked_channels(c1, "the first cells")[0] if check1 else _trusted(c1)
+        b = _checked_channels(c2, "the second cells")[0] if check2 else _trusted(c2)
+        try:
+            return fn(a, b)
+        except ValueError as err:
+            if isinstance(err, EBFError):
+                raise
+            raise ShapeError("the channels of the two sets of cells do not broadcast against each other") from None
     (a, shape_a), (b, shape_b) = _checked_channels(c1, "the first cells"), _checked_channels(c2, "the second cells")
     try:
         np.broadcast_shapes(shape_a, shape_b)

@@ -267,3 +267,21 @@ def test_channel_checks_on_columns_of_one_array_and_on_separate_arrays_agree():
     m = np.vstack([good, BAD_CELLS["negative"]])
     with pytest.raises(ebf.MassError):
         ebf.slam.combine_channels(tuple(m[:, i] for i in (3, 2, 1, 0)), tuple(good[:1].T), "conjunctive")
+
+
+def test_trusted_channels_skip_the_check_and_give_the_same_result():
+    """check=False is for maps the caller built itself: same result on valid cells, no check."""
+    rng = np.random.default_rng(12)
+    a, b = random_cells(rng, 40), random_cells(rng, 40)
+    ca, cb = tuple(a.T), tuple(b.T)
+    for rule in ("conjunctive", "dempster", "cautious"):
+        want = np.stack(ebf.slam.combine_channels(ca, cb, rule), -1)
+        for check in ((False, True), (True, False), False):
+            np.testing.assert_array_equal(np.stack(ebf.slam.combine_channels(ca, cb, rule, check=check), -1), want)
+    np.testing.assert_array_equal(np.stack(ebf.slam.normalize_channels(ca, "vacuous", check=False), -1),
+                                  ebf.slam.normalized_cells(a))
+    bad = tuple(np.array(BAD_CELLS["sum 2"]).T)
+    with pytest.raises(ebf.MassError):                      # the checked side is still checked
+        ebf.slam.combine_channels(tuple(x[:1] for x in ca), bad, "conjunctive", check=(False, True))
+    with pytest.raises(ebf.ShapeError):
+        ebf.slam.combine_channels(ca, tuple(x[:3] for x in cb), "conjunctive", check=False)
