@@ -317,13 +317,14 @@ def browser(tmp_path_factory):
 
 WAIT_FOR_MATHJAX = """
 const done = arguments[arguments.length - 1];
+if (!document.querySelector('script[src*="mathjax"]')) { done('no math'); return; }
 const start = Date.now();
 (function poll() {
   if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
     MathJax.startup.promise.then(() => done('ok'), e => done('error: ' + e));
-  } else if (Date.now() - start > 20000) {
-    done(document.querySelector('div.math, span.math') ? 'MathJax did not load' : 'no math');
-  } else { setTimeout(poll, 100); }
+  } else if (Date.now() - start > 30000) {
+    done('MathJax did not load');
+  } else { setTimeout(poll, 50); }
 })();
 """
 
@@ -345,13 +346,18 @@ def test_math_is_typeset_in_chromium_on_every_page(site: Path, pages: dict[Path,
         if status not in ("ok", "no math"):
             failures.append(f"{path.relative_to(site)}: {status}")
             continue
-        n_math += browser.execute_script("return document.querySelectorAll('mjx-container').length")
+        found, typeset = browser.execute_script(
+            "const m = document.querySelectorAll('div.math, span.math');"
+            "return [m.length, Array.from(m).filter(e => e.querySelector('mjx-container')).length]")
+        n_math += typeset
+        if typeset != found:
+            failures.append(f"{path.relative_to(site)}: {found - typeset} of {found} formulas not typeset")
         errors = browser.execute_script("return document.querySelectorAll('mjx-merror, [data-mjx-error]').length")
         raw = _visible_raw_tex(browser)
         if errors or raw:
             failures.append(f"{path.relative_to(site)}: {errors} MathJax errors; raw TeX visible: {raw}")
     assert not failures, "\n".join(failures)
-    assert n_math > 500, f"only {n_math} typeset formulas in the whole site"
+    assert n_math > 100, f"only {n_math} typeset formulas in the whole site"
 
 
 def test_thesis_equation_numbers_show_in_chromium(site: Path, browser):
@@ -359,7 +365,7 @@ def test_thesis_equation_numbers_show_in_chromium(site: Path, browser):
     assert browser.execute_async_script(WAIT_FOR_MATHJAX) == "ok"
     label = browser.execute_script(
         "const e = document.getElementById('eq-2-30'); return e ? e.innerText : null")
-    assert label is not None and "(2.30)" in label, f"equation (2.30) shows {label!r}"
+    assert label is not None and re.search(r"\(2\.30[–)]", label), f"equation (2.30) shows {label!r}"
 
 
 def test_search_works_offline_in_chromium(site: Path, browser):

@@ -2,6 +2,7 @@
 
     python tools/build_book.py                    # execute all chapters, build the site
     python tools/build_book.py --only 02          # execute one chapter (file name or unique prefix)
+    python tools/build_book.py --only 02 --only A # ... or a few
     python tools/build_book.py --no-execute       # the site from the chapters as they are, no kernel
     EBF_FULL=1 python tools/build_book.py         # thesis scale (hours; see README)
 
@@ -74,22 +75,25 @@ def source_hash(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def select(all_chapters: list[Path], only: str | None) -> list[Path]:
-    """The chapters to execute: all of them, or the one that ``only`` names.
+def select(all_chapters: list[Path], only: list[str] | None) -> list[Path]:
+    """The chapters to execute: all of them, or those that ``only`` names, in book order.
 
     Raises
     ------
     ValueError
-        If ``only`` matches no chapter or more than one.
+        If a name in ``only`` matches no chapter or more than one.
     """
     if not only:
         return all_chapters
-    name = only.removeprefix("book/").removesuffix(".md").removesuffix(".ipynb")
-    found = [p for p in all_chapters if p.stem == name] or [p for p in all_chapters if p.stem.startswith(name)]
-    if len(found) != 1:
-        names = ", ".join(p.stem for p in found) or "none"
-        raise ValueError(f"--only {only!r} must name one chapter of book/ (matches: {names})")
-    return found
+    chosen = set()
+    for item in only:
+        name = item.removeprefix("book/").removesuffix(".md").removesuffix(".ipynb")
+        found = [p for p in all_chapters if p.stem == name] or [p for p in all_chapters if p.stem.startswith(name)]
+        if len(found) != 1:
+            names = ", ".join(p.stem for p in found) or "none"
+            raise ValueError(f"--only {item!r} must name one chapter of book/ (matches: {names})")
+        chosen.add(found[0])
+    return [p for p in all_chapters if p in chosen]
 
 
 def _first_line(source: str, width: int = 60) -> str:
@@ -111,6 +115,7 @@ class ProgressClient(NotebookClient):
         self.done = 0
         self.chapter_start = time.perf_counter()
         self._cell_start: float | None = None
+        self._last_beat = 0.0
         self._current = ""
         self._stop = threading.Event()
         self.on_cell_execute = self._started
@@ -129,9 +134,11 @@ class ProgressClient(NotebookClient):
               f"{self._current}", flush=True)
 
     def _heartbeat(self) -> None:
-        while not self._stop.wait(HEARTBEAT):
-            start = self._cell_start
-            if start is not None:
+        while not self._stop.wait(HEARTBEAT / 4):
+            start, last = self._cell_start, self._last_beat
+            now = time.perf_counter()
+            if start is not None and now - start >= HEARTBEAT and now - max(start, last) >= HEARTBEAT:
+                self._last_beat = now
                 print(f"  {self.label} cell {self.done + 1:3d}/{self.n_code} still running after "
                       f"{(time.perf_counter() - start) / 60:.0f} min  {self._current}", flush=True)
 
@@ -313,7 +320,8 @@ def build_site(build: Path, executed_dir: Path) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Command line entry point; see the module docstring."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", metavar="NAME", help="execute only this chapter (file name or unique prefix)")
+    parser.add_argument("--only", metavar="NAME", action="append",
+                        help="execute only this chapter (file name or unique prefix); may be repeated")
     parser.add_argument("--no-execute", action="store_true", help="build the site without executing any chapter")
     parser.add_argument("--build-dir", type=Path, default=BUILD, help="output folder (default: _build)")
     parser.add_argument("--cell-timeout", type=int, default=None,

@@ -158,9 +158,23 @@ STAR_ARG = re.compile(r"(?<=[(\[, ])\*(?=[A-Za-z_])")
 
 
 def escape_bars(line: str) -> str:
-    """Escape ``|`` outside inline literals, so that ``|Θ|`` is text, not a substitution."""
+    """Make plain-text notation literal text in reStructuredText.
+
+    ``|`` outside inline literals is escaped (``|Θ|`` is a set size, not a substitution), and
+    an inline literal directly followed by a letter (````tile``²``) gets the escaped space
+    that reStructuredText needs there.
+    """
     parts = INLINE_LITERAL.split(line)
-    return "".join(p if i % 2 else p.replace("|", "\\|") for i, p in enumerate(parts))
+    out = []
+    for i, p in enumerate(parts):
+        if i % 2:
+            out.append(p)
+            continue
+        p = p.replace("|", "\\|")
+        if i > 0 and p and not (p[0].isspace() or p[0] in ".,;:!?)]}'\"-–—/\\"):
+            p = "\\ " + p
+        out.append(p)
+    return "".join(out)
 
 
 def _docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any, lines: list[str]) -> None:
@@ -168,7 +182,7 @@ def _docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any, lines:
     # would read them as substitution references. A table row or line block starts with "|".
     # Shapes such as (K, *state) would open an emphasis that never closes.
     for i, line in enumerate(lines):
-        if "|" in line and not line.lstrip().startswith("|"):
+        if ("|" in line or "``" in line) and not line.lstrip().startswith("|"):
             line = escape_bars(line)
         if line.count("*") % 2 == 1:
             line = STAR_ARG.sub(r"\\*", line)
