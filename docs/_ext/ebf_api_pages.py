@@ -204,6 +204,7 @@ def write_api_pages(out: Path, readme: Path) -> list[str]:
     out.mkdir(parents=True, exist_ok=True)
     pages: list[tuple[str, str]] = []
     documented: list[str] = []
+    described: set[str] = set()  # modules given a target (``:mod:`` links land there)
     for ci in sorted({k[0] for k in groups}):
         title = chapters[ci].title if ci < len(chapters) else "Other"
         slug = f"ch-{_slug(title)}"
@@ -211,13 +212,22 @@ def write_api_pages(out: Path, readme: Path) -> list[str]:
         listed = ", ".join(f"``{m}``" for m in chapters[ci].modules) if ci < len(chapters) else ""
         if listed:
             text.append(f"Modules of this chapter in the README's map: {listed}.\n")
+        homes = sorted({e.home for k, es in groups.items() if k[0] == ci for e in es
+                        if e.home.count(".") == 1 and e.home.startswith("ebf.") and e.home not in described})
+        for home in homes:  # a chapter subpackage: its own docstring first
+            mod = importlib.import_module(home)
+            if inspect.getdoc(mod) and hasattr(mod, "__path__"):
+                text.append(f".. automodule:: {home}\n   :no-members:\n")
+                described.add(home)
         for key in sorted(k for k in groups if k[0] == ci):
             module = key[2]
             text.append(_underline(f"``{module}``", "-"))
             mod = importlib.import_module(module)
             doc = inspect.getdoc(mod)
             if doc:
-                text.append(f".. automodule:: {module}\n   :no-members:\n   :no-index:\n")
+                extra = "   :no-index:\n" if module in described else ""
+                text.append(f".. automodule:: {module}\n   :no-members:\n{extra}")
+                described.add(module)
             for e in groups[key]:
                 text.append(_directive(e))
                 documented.append(e.path)
@@ -231,6 +241,9 @@ def write_api_pages(out: Path, readme: Path) -> list[str]:
         "the equation in the chapter where the chapter shows it.\n",
         ".. toctree::\n   :maxdepth: 2\n",
         *[f"   {slug}" for slug, _ in pages],
+        "",
+        _underline("The package", "-"),
+        ".. automodule:: ebf\n   :no-members:\n",
         "",
     ]
     (out / "index.rst").write_text("\n".join(index), encoding="utf-8")
