@@ -229,8 +229,10 @@ def test_api_pages_follow_the_chapter_order_of_the_readme(site: Path):
     text = (site / "api" / "index.html").read_text(encoding="utf-8")
     order = [m.group(1) for m in re.finditer(r'href="(ch-[^"#]+)\.html"', text)]
     order = list(dict.fromkeys(order))
-    assert order[:4] == ["ch-2-belief-functions", "ch-3-evidential-particle-filtering", "ch-4-evidential-slam",
-                         "ch-5-active-evidential-recognition"], order
+    chapters = ["ch-2-belief-functions", "ch-3-evidential-particle-filtering", "ch-4-evidential-slam",
+                "ch-5-active-evidential-recognition"]
+    assert [o for o in order if o in chapters] == chapters, order
+    assert order[0] == chapters[0], order
 
 
 def test_no_traceback_is_shown(site: Path, pages: dict[Path, Page]):

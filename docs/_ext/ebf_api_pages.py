@@ -15,6 +15,7 @@ import importlib
 import inspect
 import pkgutil
 import re
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -99,8 +100,31 @@ def _submodules(package: ModuleType) -> list[ModuleType]:
     return mods
 
 
+def _assigns(module: ModuleType, name: str) -> bool:
+    """Whether the module's source assigns ``name`` at the top level (``NAME = ...``)."""
+    try:
+        source = inspect.getsource(module)
+    except (OSError, TypeError):
+        return False
+    n = re.escape(name)
+    return re.search(rf"^[\w, ()]*\b{n}\b[\w, ()]*(:[^=\n]+)?=(?!=)", source, re.M) is not None
+
+
+def _data_module(name: str, obj: Any, home: str) -> str | None:
+    """The module below ``home`` that defines the constant ``name`` (bound to ``obj``)."""
+    found = [mod for key, mod in sorted(sys.modules.items())
+             if key.startswith(home + ".") and mod is not None and vars(mod).get(name) is obj]
+    for mod in found:  # the one that assigns it; the others import it
+        if _assigns(mod, name):
+            return mod.__name__
+    return None
+
+
 def _entry(path: str, obj: Any, home: str) -> Entry:
-    module = getattr(obj, "__module__", None) if (inspect.isclass(obj) or inspect.isroutine(obj)) else None
+    if inspect.isclass(obj) or inspect.isroutine(obj):
+        module = getattr(obj, "__module__", None)
+    else:
+        module = _data_module(path.rsplit(".", 1)[1], obj, home)
     return Entry(path, obj, home, module or home)
 
 
@@ -153,6 +177,12 @@ def chapter_of(entry: Entry, chapters: list[Chapter]) -> tuple[int, int]:
                         best = (len(n), 0, ci, mi)
         if best[0] >= 0:
             return best[2], best[3]
+    for key in (entry.module, entry.home):  # a package whose modules the map lists (ebf.slam)
+        target = _norm(key)
+        for ci, ch in enumerate(chapters):
+            for mi, listed in enumerate(ch.modules):
+                if _norm(listed).startswith(target + "_"):
+                    return ci, mi
     if entry.home == "ebf" or entry.path.count(".") == 1 and entry.path.startswith("ebf."):
         # the top level is the Chapter 2 core
         for ci, ch in enumerate(chapters):
@@ -243,7 +273,7 @@ def write_api_pages(out: Path, readme: Path) -> list[str]:
         *[f"   {slug}" for slug, _ in pages],
         "",
         _underline("The package", "-"),
-        ".. automodule:: ebf\n   :no-members:\n",
+        ".. automodule:: ebf\n   :no-members:\n" + ("   :no-index:\n" if "ebf" in described else ""),
         "",
     ]
     (out / "index.rst").write_text("\n".join(index), encoding="utf-8")

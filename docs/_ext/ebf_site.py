@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import inspect
 import re
 import shutil
 from importlib import metadata
@@ -180,6 +181,12 @@ def escape_bars(line: str) -> str:
 def _docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any, lines: list[str]) -> None:
     # The docstrings write set sizes as |A| and |Θ| (plain text in help()); reStructuredText
     # would read them as substitution references. A table row or line block starts with "|".
+    if what in ("data", "attribute") and lines and obj is not None and not inspect.isclass(obj):
+        # a constant without a doc comment would show the docstring of its type (dict, tuple, ...)
+        own = (inspect.getdoc(type(obj)) or "").strip().splitlines()
+        if own and lines[0].strip() == own[0].strip():
+            lines[:] = []
+            return
     # Shapes such as (K, *state) would open an emphasis that never closes.
     for i, line in enumerate(lines):
         if ("|" in line or "``" in line) and not line.lstrip().startswith("|"):
