@@ -1,8 +1,9 @@
 """The book's website (issue 13): offline, navigable, math rendered, API reference complete.
 
-The module builds the site once, in a temporary folder, with ``tools/build_book.py --only 02``:
-Chapter 2 is executed (a few seconds; it has equations, figures and the explorer widget) and
-the other chapters are shown from their sources. It then checks the HTML statically (no
+The module builds the site once, in a temporary folder, with ``tools/build_book.py --only 02
+--only A``: Chapter 2 (equations, figures, the explorer widget) and appendix A (sympy's
+``Math`` outputs) are executed, a few seconds each, and the other chapters are shown from
+their sources. It then checks the HTML statically (no
 external URL in script/link/img, every internal link and anchor resolves, every public name
 of ebf is in the API pages, no traceback) and, in headless Chromium, that MathJax typeset
 every formula. Without Chromium the browser tests skip and say how to install it; .ci/run
@@ -27,7 +28,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"
-EXECUTED = "02_belief_functions"
+EXECUTED = ("02_belief_functions", "A_proofs")  # equations, figures, the explorer widget; sympy Math outputs
 INSTALL_HINT = "headless Chromium is needed: apt-get update && apt-get install -y chromium chromium-driver"
 
 
@@ -42,7 +43,8 @@ def site(tmp_path_factory) -> Path:
     build = tmp_path_factory.mktemp("site")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
     env.pop("EBF_FULL", None)
-    run = subprocess.run([sys.executable, str(ROOT / "tools" / "build_book.py"), "--only", EXECUTED, "--build-dir", str(build)],
+    only = [arg for stem in EXECUTED for arg in ("--only", stem)]
+    run = subprocess.run([sys.executable, str(ROOT / "tools" / "build_book.py"), *only, "--build-dir", str(build)],
                          cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, f"tools/build_book.py failed:\n{run.stdout[-4000:]}\n{run.stderr[-4000:]}"
     html_dir = build / "html"
@@ -245,7 +247,7 @@ def test_no_traceback_is_shown(site: Path, pages: dict[Path, Page]):
 
 
 def test_widgets_fall_back_to_their_static_snapshots(site: Path):
-    text = (site / f"{EXECUTED}.html").read_text(encoding="utf-8")
+    text = (site / f"{EXECUTED[0]}.html").read_text(encoding="utf-8")
     assert "widget-view+json" not in text and "widget-state+json" not in text
     assert "a static snapshot of the interactive explorer" in text
     assert text.count("<img") >= 5, "the executed chapter shows (almost) no figures"
@@ -269,6 +271,8 @@ def test_progress_bars_become_their_final_text():
     got = static_notebook(nb)
     data = got.cells[0].outputs[0]["data"]
     assert data == {"text/plain": "Fig. 3.8: 100%|██████████| 5/5 [00:03<00:00,  1.52it/s]"}
+    state["l"]["state"]["value"] = "Fig.&#x2007;3.8:&#x2007;100%"  # tqdm writes figure spaces
+    assert static_notebook(nb).cells[0].outputs[0]["data"]["text/plain"].startswith("Fig. 3.8: 100%|")
     assert "widgets" not in got.metadata and "widgets" in nb.metadata  # a copy; the input is unchanged
 
 

@@ -182,7 +182,7 @@ def execute_chapter(path: Path, out_dir: Path, cell_timeout: int) -> tuple[nbfor
 
 
 def _strip_tags(text: str) -> str:
-    return html.unescape(re.sub(r"<[^>]*>", "", text)).replace("\xa0", " ")
+    return re.sub("[\xa0\u2007]", " ", html.unescape(re.sub(r"<[^>]*>", "", text)))
 
 
 def _progress_text(model_id: str, state: dict[str, Any]) -> str | None:
