@@ -276,6 +276,26 @@ def test_progress_bars_become_their_final_text():
     assert "widgets" not in got.metadata and "widgets" in nb.metadata  # a copy; the input is unchanged
 
 
+def test_interact_widgets_become_their_figure_and_a_line_naming_the_controls():
+    sys.path.insert(0, str(ROOT / "tools"))
+    import nbformat
+    from build_book import static_notebook
+
+    png = {"output_type": "display_data", "data": {"image/png": "iVBORw0KGgo=", "text/plain": "<Figure>"}, "metadata": {}}
+    state = {
+        "box": {"model_name": "VBoxModel", "state": {"children": ["IPY_MODEL_s", "IPY_MODEL_o"]}},
+        "s": {"model_name": "IntSliderModel", "state": {"description": "t", "value": 1, "min": 1, "max": 99}},
+        "o": {"model_name": "OutputModel", "state": {"outputs": [png]}},
+    }
+    nb = nbformat.v4.new_notebook(metadata={"widgets": {"application/vnd.jupyter.widget-state+json": {"state": state}}})
+    out = nbformat.v4.new_output("display_data", data={"text/plain": "interactive(children=(IntSlider(...",
+                                                       "application/vnd.jupyter.widget-view+json": {"model_id": "box"}})
+    nb.cells.append(nbformat.v4.new_code_cell("widgets.interact(show, t=...)", outputs=[out]))
+    got = static_notebook(nb).cells[0].outputs
+    assert [o["data"].get("image/png") for o in got] == ["iVBORw0KGgo=", None]
+    assert got[1]["data"]["text/plain"] == "(interactive in the notebook: t = 1 (from 1 to 99); shown at this setting)"
+
+
 def test_thesis_notation_is_not_parsed_as_links():
     from markdown_it import MarkdownIt
     from mdit_py_plugins.amsmath import amsmath_plugin

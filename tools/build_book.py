@@ -199,13 +199,39 @@ def _progress_text(model_id: str, state: dict[str, Any]) -> str | None:
     return f"{_strip_tags(left.get('value', ''))}|{'█' * filled}{' ' * (10 - filled)}|{_strip_tags(right.get('value', ''))}"
 
 
+def _widget_snapshot(model_id: str, state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[str]]:
+    """Outputs held by the widget's Output children, and a description of its controls."""
+    outputs: list[dict[str, Any]] = []
+    controls: list[str] = []
+    seen: set[str] = set()
+
+    def walk(mid: str) -> None:
+        if mid in seen or mid not in state:
+            return
+        seen.add(mid)
+        model = state[mid]
+        st = model.get("state", {})
+        name = model.get("model_name", "")
+        if name == "OutputModel":
+            outputs.extend(st.get("outputs", []))
+        elif name.endswith("SliderModel") and "value" in st:
+            controls.append(f"{st.get('description') or 'slider'} = {st['value']} (from {st.get('min')} to {st.get('max')})")
+        for ref in st.get("children", []):
+            walk(str(ref).removeprefix("IPY_MODEL_"))
+
+    walk(model_id)
+    return outputs, controls
+
+
 def static_notebook(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
     """A copy of an executed notebook for the site: no live widgets, nothing from a CDN.
 
     A widget output keeps its static representations (``text/html``, ``text/plain``) and
     loses the widget view, which would need the ipywidgets JavaScript; a tqdm progress bar,
     whose plain text is the bar as it was at 0 %, becomes the bar's final text taken from
-    the saved widget state. The notebook-level widget state is dropped.
+    the saved widget state, and a widget without an HTML snapshot whose Output children hold
+    outputs (``ipywidgets.interact`` with a figure) is replaced by those outputs and a line
+    naming its controls. The notebook-level widget state is dropped.
 
     Parameters
     ----------
@@ -221,17 +247,30 @@ def static_notebook(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
     for cell in nb.cells:
         if cell.cell_type != "code":
             continue
+        new_outputs = []
         for out in cell.get("outputs", []):
             data = out.get("data")
             if not data or WIDGET_VIEW not in data:
+                new_outputs.append(out)
                 continue
             view = data.pop(WIDGET_VIEW)
-            text = _progress_text(str(view.get("model_id", "")), state)
+            model_id = str(view.get("model_id", ""))
+            text = _progress_text(model_id, state)
             if text is not None:
                 data.pop("text/html", None)
                 data["text/plain"] = text
+            elif "text/html" not in data:
+                held, controls = _widget_snapshot(model_id, state)
+                if held:
+                    new_outputs.extend(nbformat.from_dict(o) for o in held)
+                    note = "(interactive in the notebook"
+                    note += f": {'; '.join(controls)}; shown at this setting)" if controls else ")"
+                    new_outputs.append(nbformat.v4.new_output("display_data", data={"text/plain": note}))
+                    continue
             if not data:
                 data["text/plain"] = "(an interactive widget: run the notebook to use it)"
+            new_outputs.append(out)
+        cell.outputs = new_outputs
     nb.metadata.pop("widgets", None)
     return nb
 
