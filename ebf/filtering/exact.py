@@ -42,18 +42,21 @@ shows that the evidential filter reduces to it for Bayesian prior, transition an
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from fractions import Fraction
+from numbers import Rational
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import transforms as T
-from ..errors import EBFError, FrameMismatchError, LikelihoodError, MassError, TotalConflictError
+from ..errors import EBFError, FrameMismatchError, LikelihoodError, MassError, ShapeError, TotalConflictError
 from ..frame import Frame, bool_to_masks, mask_dtype, masks_to_bool
 from ..generalized_bayes import gbt, likelihood_vector
 from ..mass import MassFunction, ZERO_TOL, as_frame
 from ..rules import dempster
 from ..conditional_beliefs import set_conditional
+from ..validation import as_probability_vector
 
 __all__ = [
     "transition_models",
@@ -315,57 +318,152 @@ def exact_filter(prior: MassFunction, transition, likelihood_sequence) -> list[M
 # the Bayesian filter
 # --------------------------------------------------------------------------------------------
 
-def _as_prob(p, what: str) -> np.ndarray:
+def _as_prob(p: ArrayLike, what: str) -> np.ndarray:
+    """``p`` as a probability array (any shape) summing to 1: float, or an object array of Fractions.
+
+    Floats must be finite, non-negative and sum to 1 within 1e-9; exact values (int/Fraction) must
+    be non-negative and sum to exactly 1. Raises :class:`ebf.MassError` otherwise.
+    """
     arr = np.asarray(p)
-    if arr.dtype != object:
-        arr = arr.astype(float)
-        if not np.all(np.isfinite(arr)) or (arr < 0).any():
-            raise MassError(f"the {what} must be finite and non-negative")
-    elif any(v < 0 for v in arr.ravel()):
-        raise MassError(f"the {what} must be non-negative")
-    return arr
+    if arr.dtype == object:
+        vals = arr.ravel().tolist()
+        if not all(isinstance(v, Rational) and not isinstance(v, bool) for v in vals):
+            raise MassError(f"the {what} must be numbers (an object array must hold ints or Fractions)")
+        if not vals or any(v < 0 for v in vals) or sum(vals) != 1:
+            raise MassError(f"the {what} must be non-negative and sum to exactly 1 (got a sum of {sum(vals)})")
+        return np.array([Fraction(v) for v in vals], dtype=object).reshape(arr.shape)
+    if arr.ndim == 0:
+        raise MassError(f"the {what} must be an array of probabilities, got a scalar")
+    return as_probability_vector(arr.reshape(-1), f"the {what}").reshape(arr.shape)
 
 
-def bayes_predict(p, transition) -> np.ndarray:
+def _as_transition_matrix(P: ArrayLike, n: int) -> np.ndarray:
+    """A row-stochastic (n, n) matrix P[x_{t−1}, x_t] (Eq. 3.11): float, or an object array of Fractions."""
+    M = np.asarray(P)
+    if M.ndim != 2 or M.shape != (n, n):
+        raise ShapeError(f"the transition matrix must have shape ({n}, {n}) (one row per previous state), got {M.shape}")
+    if M.dtype == object:
+        for i, row in enumerate(M):
+            _as_prob(row, f"transition probabilities P(x_t | x_(t-1) = {i})")
+        return M
+    return as_probability_vector(M, "the transition matrix's rows P(x_t | x_(t-1))", axis=1)
+
+
+def _as_bayes_likelihoods(likelihoods: ArrayLike, shape: tuple) -> np.ndarray:
+    """P(z_t | x_t) for every state: finite, non-negative, of the probabilities' shape; floats scaled to max 1."""
+    lik = np.asarray(likelihoods)
+    if lik.dtype == object:
+        vals = lik.ravel().tolist()
+        if not all(isinstance(v, Rational) and not isinstance(v, bool) for v in vals) or any(v < 0 for v in vals):
+            raise LikelihoodError("likelihoods P(z_t | x_t) must be non-negative numbers (ints or Fractions in an object array)")
+    else:
+        if lik.dtype == bool or lik.dtype.kind not in "iuf":
+            raise LikelihoodError(f"likelihoods P(z_t | x_t) must be real numbers, got dtype {lik.dtype}")
+        lik = lik.astype(float)
+        if not np.all(np.isfinite(lik)) or (lik < 0).any():
+            raise LikelihoodError("likelihoods P(z_t | x_t) must be finite and non-negative (a density is fine; NaN, inf "
+                                  "and negative values are not)")
+        top = lik.max(initial=0.0)
+        if top > 0:
+            lik = lik / top  # only ratios matter (Eq. 3.14); the scaling keeps p * l from overflowing or underflowing
+    if lik.shape != tuple(shape):
+        raise LikelihoodError(f"likelihoods have shape {lik.shape}, the probabilities {tuple(shape)}: give one per state")
+    return lik
+
+
+def bayes_predict(p: ArrayLike, transition: ArrayLike | Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
     """Bayesian prediction P(x_t | z_{0:t−1}) = Σ_{x_{t−1}} P(x_{t−1} | z_{0:t−1}) P(x_t | x_{t−1}) (Eq. 3.11).
 
     Parameters
     ----------
-    p : array
-        The prior probability vector (any shape for a callable transition; 1-d for a matrix).
-        Object arrays of Fractions give exact results.
-    transition : (n, n) array or callable
-        Row-stochastic matrix ``P[x_{t−1}, x_t]`` (numpy or scipy.sparse), or a function mapping a
+    p : array_like
+        The prior probability vector, summing to 1 (any shape for a callable transition; 1-d for a
+        matrix). Object arrays of Fractions give exact results.
+    transition : (n, n) array, scipy.sparse matrix, or callable
+        Row-stochastic matrix ``P[x_{t−1}, x_t]`` (every row sums to 1), or a function mapping a
         probability array to the predicted one (the fast path for structured models, e.g. the grid
-        motion model of Eq. 3.49).
+        motion model of Eq. 3.49); its result is checked to be a probability array of ``p``'s shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        The predicted probabilities, of ``p``'s shape.
+
+    Raises
+    ------
+    MassError
+        ``p`` or a row of the transition matrix is not a probability vector (NaN, negative, or a
+        sum other than 1), or a callable transition returned one.
+    ShapeError
+        A transition matrix of the wrong shape, or a callable returning the wrong shape.
+
+    Examples
+    --------
+    >>> bayes_predict([1.0, 0.0], [[0.9, 0.1], [0.2, 0.8]])
+    array([0.9, 0.1])
     """
     p = _as_prob(p, "prior probabilities")
     if callable(transition):
         out = np.asarray(transition(p))
         if out.shape != p.shape:
-            raise EBFError(f"the transition function returned shape {out.shape}, expected {p.shape}")
-        return out
-    if hasattr(transition, "T") and hasattr(transition, "tocsr"):  # scipy.sparse
-        return np.asarray(transition.T @ p)
-    P = np.asarray(transition)
-    if P.ndim != 2 or P.shape[0] != P.shape[1] or P.shape[0] != p.size:
-        raise EBFError(f"the transition matrix must have shape ({p.size}, {p.size}), got {P.shape}")
+            raise ShapeError(f"the transition function returned shape {out.shape}, expected {p.shape}")
+        return _as_prob(out, "probabilities returned by the transition function")
+    if hasattr(transition, "tocsr"):  # scipy.sparse
+        if transition.shape != (p.size, p.size):
+            raise ShapeError(f"the transition matrix must have shape ({p.size}, {p.size}), got {transition.shape}")
+        csr = transition.tocsr()
+        if not np.all(np.isfinite(csr.data)) or (csr.data < 0).any():
+            raise MassError("the transition matrix's entries must be finite and non-negative")
+        sums = np.asarray(csr.sum(axis=1)).ravel()
+        if np.abs(sums - 1).max(initial=0.0) > 1e-9:
+            raise MassError("every row of the transition matrix must sum to 1 (P(x_t | x_(t-1)) is a distribution); "
+                            f"a row sums to {sums[np.argmax(np.abs(sums - 1))]:.6g}")
+        return np.asarray(csr.T @ p.astype(float))
+    if p.ndim != 1:
+        raise ShapeError(f"with a transition matrix the probabilities must be a 1-d vector, got shape {p.shape}")
+    P = _as_transition_matrix(transition, p.size)
+    if p.dtype == object and P.dtype != object:
+        p = p.astype(float)
     return p @ P
 
 
-def bayes_correct(p, likelihoods) -> np.ndarray:
+def bayes_correct(p: ArrayLike, likelihoods: ArrayLike) -> np.ndarray:
     """Bayesian correction P(x_t | z_{0:t}) ∝ P(z_t | x_t) P(x_t | z_{0:t−1}) (Eq. 3.14).
 
     Likelihoods need not sum to 1 (only ratios matter, which is why the plausibility (3.52) can be
-    used as a likelihood, Sect. 3.6). Raises :class:`ebf.TotalConflictError` if the posterior
-    would be all zero.
+    used as a likelihood, Sect. 3.6); float likelihoods are divided by their maximum first.
+
+    Parameters
+    ----------
+    p : array_like
+        The predicted probabilities (any shape, summing to 1); an object array of Fractions with
+        exact likelihoods gives an exact result.
+    likelihoods : array_like
+        P(z_t | x_t) ≥ 0 for every state, of ``p``'s shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        The posterior probabilities, of ``p``'s shape, summing to 1.
+
+    Raises
+    ------
+    MassError
+        ``p`` is not a probability array.
+    LikelihoodError
+        NaN, inf, negative or non-numeric likelihoods, or the wrong shape.
+    TotalConflictError
+        The observation has likelihood 0 under every state with positive probability.
+
+    Examples
+    --------
+    >>> bayes_correct([0.5, 0.5], [0.3, 0.1])
+    array([0.75, 0.25])
     """
     p = _as_prob(p, "predicted probabilities")
-    lik = np.asarray(likelihoods)
-    if lik.dtype != object:
-        lik = lik.astype(float)
-    if lik.shape != p.shape:
-        raise LikelihoodError(f"likelihoods have shape {lik.shape}, the probabilities {p.shape}")
+    lik = _as_bayes_likelihoods(likelihoods, p.shape)
+    if p.dtype == object and lik.dtype != object:
+        p = p.astype(float)
     post = p * lik
     total = post.sum()
     if total == 0:
@@ -373,8 +471,29 @@ def bayes_correct(p, likelihoods) -> np.ndarray:
     return post / total
 
 
-def bayes_filter(prior, transition, likelihood_sequence) -> list[np.ndarray]:
-    """Run the Bayesian filter (Eq. 3.11, 3.14); returns the posterior after every update."""
+def bayes_filter(prior: ArrayLike, transition: ArrayLike | Callable[[np.ndarray], np.ndarray],
+                 likelihood_sequence: Iterable[ArrayLike]) -> list[np.ndarray]:
+    """Run the Bayesian filter (Eq. 3.11, 3.14): :func:`bayes_predict` then :func:`bayes_correct` per observation.
+
+    Parameters
+    ----------
+    prior : array_like
+        P(x_0), summing to 1.
+    transition : (n, n) array, scipy.sparse matrix, or callable
+        As in :func:`bayes_predict`.
+    likelihood_sequence : iterable of array_like
+        P(z_t | x_t) for t = 1, 2, ...
+
+    Returns
+    -------
+    list of numpy.ndarray
+        The posterior after every update.
+
+    Raises
+    ------
+    MassError, ShapeError, LikelihoodError, TotalConflictError
+        As :func:`bayes_predict` and :func:`bayes_correct`.
+    """
     out, p = [], _as_prob(prior, "prior probabilities")
     for lik in likelihood_sequence:
         p = bayes_correct(bayes_predict(p, transition), lik)

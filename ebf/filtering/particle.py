@@ -19,15 +19,21 @@ Costs are O(K·|Θ|) per step (Sect. 3.5). Randomness only through an explicit `
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
-from ..errors import EBFError, MassError, TotalConflictError
+from ..errors import EBFError, FrameMismatchError, MassError, ShapeError, SubsetError, TotalConflictError
 from ..frame import Frame, bool_to_masks, masks_to_bool, mask_dtype
 from ..mass import MassFunction, as_frame
 from ..samples import (MemberTable, as_sample_matrix, checked_likelihoods, draw_compatible, resample,
                        unique_rows)
-from ..validation import check_option, check_rng
+from ..validation import check_count, check_option, check_rng
+
+SetValuedTransition = Callable[[np.ndarray], np.ndarray]
 
 __all__ = ["FocalSetTransition", "epf_predict", "epf_correct", "epf_update"]
 
@@ -47,19 +53,53 @@ class FocalSetTransition:
         Pool row of the j-th focal set of element x.
     masses : (N, J) float array
         m[x](pool[index[x, j]]); every row sums to 1.
+
+    Raises
+    ------
+    SubsetError
+        A pool that is not a 2-d boolean (or 0/1) matrix, or index entries outside the pool.
+    ShapeError
+        ``index`` and ``masses`` not both of shape (N, J) with J ≥ 1.
+    MassError
+        Negative, NaN or non-normalized masses, or mass on an empty pool set.
+
+    Examples
+    --------
+    The artificial model of Sect. 3.5 on two states: stay with 0.6, Θ with 0.4 (Eq. 3.45–3.46).
+
+    >>> pool = np.array([[True, False], [False, True], [True, True]])
+    >>> tr = FocalSetTransition(pool, [[0, 2], [1, 2]], [[0.6, 0.4], [0.6, 0.4]])
+    >>> tr.n
+    2
     """
 
-    def __init__(self, pool, index, masses):
+    def __init__(self, pool: ArrayLike | sp.spmatrix, index: ArrayLike, masses: ArrayLike) -> None:
+        if sp.issparse(pool):
+            pool = sp.csr_matrix(pool)
+            values = pool.data
+        else:
+            pool = np.asarray(pool)
+            values = pool.ravel() if pool.ndim == 2 else np.zeros(0)
+        if pool.ndim != 2 or pool.dtype.kind not in "biuf" or not np.all((values == 0) | (values == 1)):
+            raise SubsetError(f"the pool must be a boolean (F, N) membership matrix (0/1 entries), got {pool.dtype} {pool.shape}")
         pool = sp.csr_matrix(pool, dtype=np.float32)
         pool.eliminate_zeros()  # explicit zeros of a sparse input are not members
         pool.data[:] = 1.0
-        index = np.asarray(index, dtype=np.int64)
-        masses = np.asarray(masses, dtype=float)
         F, N = pool.shape
-        if index.ndim != 2 or index.shape != masses.shape or index.shape[0] != N:
-            raise EBFError(f"index and masses must both have shape (N, J) with N = {N}, got {index.shape} and {masses.shape}")
+        if N == 0:
+            raise SubsetError("the pool's sets must live on a state of at least one element")
+        index = np.asarray(index)
+        if index.dtype == bool or index.dtype.kind not in "iu":
+            raise SubsetError(f"index must hold integer pool rows, got dtype {index.dtype}")
+        index = index.astype(np.int64)
+        masses = np.asarray(masses)
+        if masses.dtype == bool or masses.dtype.kind not in "iuf":
+            raise MassError(f"masses must be real numbers, got dtype {masses.dtype}")
+        masses = masses.astype(float)
+        if index.ndim != 2 or index.shape != masses.shape or index.shape[0] != N or index.shape[1] == 0:
+            raise ShapeError(f"index and masses must both have shape (N, J) with N = {N}, J >= 1, got {index.shape} and {masses.shape}")
         if index.size and (index.min() < 0 or index.max() >= F):
-            raise EBFError(f"index entries must be rows of the pool, 0 <= index < {F}")
+            raise SubsetError(f"index entries must be rows of the pool, 0 <= index < {F}")
         if not np.all(np.isfinite(masses)) or (masses < 0).any() or np.abs(masses.sum(axis=1) - 1).max(initial=0) > 1e-9:
             raise MassError("every element's transition masses must be non-negative and sum to 1 (Eq. 3.19)")
         sizes = np.diff(pool.indptr)
@@ -73,8 +113,26 @@ class FocalSetTransition:
         self._cum[:, -1] = np.inf  # a draw u < 1 always lands in a column, whatever the rounding
 
     @classmethod
-    def from_mass_functions(cls, frame: Frame | str, models) -> "FocalSetTransition":
-        """From singleton-conditioned mass functions (mapping label -> MassFunction or frame-order sequence)."""
+    def from_mass_functions(cls, frame: Frame | str, models: Mapping[Any, MassFunction] | Sequence[MassFunction]
+                            ) -> "FocalSetTransition":
+        """From singleton-conditioned mass functions (mapping label -> MassFunction or frame-order sequence).
+
+        Parameters
+        ----------
+        frame : Frame or str
+            Θ (= Θ_t = Θ_{t−1}).
+        models : mapping or sequence of MassFunction
+            m[x] for every x, normalized, on ``frame`` (:func:`ebf.filtering.transition_models`).
+
+        Returns
+        -------
+        FocalSetTransition
+
+        Raises
+        ------
+        EBFError
+            As :func:`ebf.filtering.transition_models`.
+        """
         from .exact import transition_models
         frame = as_frame(frame)
         ms = transition_models(frame, models)
@@ -91,15 +149,32 @@ class FocalSetTransition:
         return cls(masks_to_bool(uniq, frame.n), index, masses)
 
     def to_mass_functions(self, frame: Frame | str) -> list[MassFunction]:
-        """The models m[x] as float mass functions on ``frame`` (for the exact filter, small frames)."""
+        """The models m[x] as float mass functions on ``frame`` (for the exact filter, small frames).
+
+        Parameters
+        ----------
+        frame : Frame or str
+            A frame of ``n`` elements.
+
+        Returns
+        -------
+        list of MassFunction
+            m[x] in frame order.
+
+        Raises
+        ------
+        FrameMismatchError
+            ``frame`` does not have ``n`` elements.
+        """
         frame = as_frame(frame)
         if frame.n != self.n:
-            raise EBFError(f"this transition is on {self.n} elements, the frame has {frame.n}")
+            raise FrameMismatchError(f"this transition is on {self.n} elements, the frame has {frame.n}")
         pool_masks = bool_to_masks(self.pool.toarray() > 0).astype(mask_dtype(frame.n))
         return [MassFunction._from_arrays(frame, pool_masks[self.index[x]], self.masses[x], False, check_sum=True)
                 for x in range(self.n)]
 
     def __call__(self, samples: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """:func:`epf_predict` with this transition."""
         return epf_predict(samples, self, rng)
 
 
@@ -125,7 +200,8 @@ def _predict_focal(X: np.ndarray, tr: FocalSetTransition, rng: np.random.Generat
     return out
 
 
-def epf_predict(samples: np.ndarray, transition, rng: np.random.Generator | None = None) -> np.ndarray:
+def epf_predict(samples: np.ndarray, transition: FocalSetTransition | SetValuedTransition,
+                rng: np.random.Generator | None = None) -> np.ndarray:
     """Monte-Carlo prediction step (Fig. 3.2, Eq. 3.19): proposal samples X̂_t^{[k]} = ∪_{x ∈ X_{t−1}^{[k]}} X̂_{t;x}.
 
     Parameters
@@ -142,14 +218,34 @@ def epf_predict(samples: np.ndarray, transition, rng: np.random.Generator | None
 
     Returns
     -------
-    bool array of the same shape: samples of the proposal m[z_{0:t−1}] (Eq. 3.31).
+    numpy.ndarray
+        Bool array of the same shape: samples of the proposal m[z_{0:t−1}] (Eq. 3.31).
+
+    Raises
+    ------
+    SubsetError
+        ``samples`` not a boolean (K, ...state) array.
+    FrameMismatchError
+        Samples on a different number of elements than the transition.
+    ShapeError
+        A set-valued transition returning the wrong shape or dtype.
+    RandomStateError
+        A FocalSetTransition without a Generator.
+    EBFError
+        ``transition`` of neither kind.
+
+    Examples
+    --------
+    >>> step = lambda X: X | np.roll(X, 1, axis=-1)  # T(x_i) = {x_i, x_(i+1)}
+    >>> epf_predict(np.array([[True, False, False]]), step)
+    array([[ True,  True, False]])
     """
     X = np.asarray(samples)
     flat = as_sample_matrix(X)
     if isinstance(transition, FocalSetTransition):
         check_rng(rng)
         if flat.shape[1] != transition.n:
-            raise EBFError(f"samples have {flat.shape[1]} elements, the transition {transition.n}")
+            raise FrameMismatchError(f"samples have {flat.shape[1]} elements, the transition {transition.n}")
         return _predict_focal(flat, transition, rng).reshape(X.shape)
     if callable(transition):
         # deterministic, so equal samples have equal images: map each distinct sample once
@@ -157,7 +253,7 @@ def epf_predict(samples: np.ndarray, transition, rng: np.random.Generator | None
         distinct = X[first]
         out = np.asarray(transition(distinct))
         if out.shape != distinct.shape or out.dtype != bool:
-            raise EBFError(f"a set-valued transition must return a boolean array of shape {distinct.shape}, "
+            raise ShapeError(f"a set-valued transition must return a boolean array of shape {distinct.shape}, "
                            f"got {out.dtype} {out.shape}")
         return out if first.size == flat.shape[0] and (first == np.arange(first.size)).all() else out[inverse]
     raise EBFError("transition must be a FocalSetTransition or a set-valued function on boolean arrays")
@@ -165,8 +261,8 @@ def epf_predict(samples: np.ndarray, transition, rng: np.random.Generator | None
 
 
 
-def epf_correct(samples: np.ndarray, likelihoods, rng: np.random.Generator, *, method: str = "multinomial",
-                    on_total_conflict: str = "raise", size: int | None = None) -> np.ndarray:
+def epf_correct(samples: np.ndarray, likelihoods: ArrayLike, rng: np.random.Generator, *, method: str = "multinomial",
+                on_total_conflict: str = "raise", size: int | None = None) -> np.ndarray:
     """Monte-Carlo correction step (Sect. 3.4.2 and the missing Fig. 3.4; derivation Eq. 3.33–3.36).
 
     For each proposal sample X̂^{[k]}: importance weight w^{[k]} = pl[z](X̂^{[k]}) (Eq. 3.21–3.22),
@@ -188,15 +284,49 @@ def epf_correct(samples: np.ndarray, likelihoods, rng: np.random.Generator, *, m
         raise :class:`ebf.TotalConflictError`, or re-seed every proposal with Θ and correct those
         (the vacuous samples of Sect. 3.7, which always contain the true state).
     size : int, optional
-        Number of output samples (default: as many as the input).
+        Number of output samples (default: as many as the input; 0 gives an empty set).
+
+    Returns
+    -------
+    numpy.ndarray
+        Bool array (size, ...state): samples of m[z_{0:t−1}] ⊕ m[z_t].
+
+    Raises
+    ------
+    SubsetError
+        ``samples`` not a boolean (K, ...state) array.
+    ShapeError
+        No samples (K = 0): there is nothing to correct, nor to re-seed (the size of the vacuous set
+        is the number of samples).
+    LikelihoodError
+        Wrong count, NaN or values outside [0, 1].
+    TotalConflictError
+        Every weight is 0 and ``on_total_conflict="raise"``, or every likelihood is 0 (then even Θ
+        is incompatible with z_t).
+    OptionError
+        An unknown ``method`` or ``on_total_conflict``.
+    RandomStateError
+        No Generator.
+
+    Examples
+    --------
+    >>> X = np.ones((4, 3), dtype=bool)  # vacuous prior
+    >>> Y = epf_correct(X, [1.0, 0.0, 0.0], np.random.default_rng(0))  # the sensor rules out x1, x2
+    >>> Y.tolist() == [[True, False, False]] * 4
+    True
     """
     check_rng(rng)
-    if on_total_conflict not in ("raise", "vacuous"):
-        raise EBFError(f"on_total_conflict must be 'raise' or 'vacuous', got {on_total_conflict!r}")
+    check_option(method, ("multinomial", "systematic"), "method")
+    check_option(on_total_conflict, ("raise", "vacuous"), "on_total_conflict")
+    if size is not None:
+        size = check_count(size, "size (the number of output samples)")
     X = np.asarray(samples)
     flat = as_sample_matrix(X)
     K, N = flat.shape
     lik = checked_likelihoods(likelihoods, N)
+    if K == 0:
+        raise ShapeError("epf_correct got no samples (K = 0); the evidential particle filter needs K >= 1 "
+                         "(start from ebf.vacuous_samples(K, state_shape))")
     first, inverse = unique_rows(flat)
     unique = flat[first]
     table = MemberTable.shared(unique, lik, inverse)
@@ -219,8 +349,33 @@ def epf_correct(samples: np.ndarray, likelihoods, rng: np.random.Generator, *, m
     return compatible[idx].reshape((idx.size, *X.shape[1:]))
 
 
-def epf_update(samples: np.ndarray, transition, likelihoods, rng: np.random.Generator, **kwargs) -> np.ndarray:
-    """One evidential particle filter update: :func:`epf_predict` then :func:`epf_correct`."""
+def epf_update(samples: np.ndarray, transition: FocalSetTransition | SetValuedTransition, likelihoods: ArrayLike,
+               rng: np.random.Generator, **kwargs: Any) -> np.ndarray:
+    """One evidential particle filter update: :func:`epf_predict` then :func:`epf_correct` (Fig. 3.2, Sect. 3.4.2).
+
+    Parameters
+    ----------
+    samples : bool array (K, ...state)
+        The prior samples X_{t−1}^{[k]}.
+    transition : FocalSetTransition or callable
+        As in :func:`epf_predict`.
+    likelihoods : array_like
+        l(x) = pl[x](z_t), as in :func:`epf_correct`.
+    rng : numpy.random.Generator
+        The source of randomness.
+    **kwargs
+        ``method``, ``on_total_conflict``, ``size`` of :func:`epf_correct`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The posterior samples.
+
+    Raises
+    ------
+    EBFError
+        As :func:`epf_predict` and :func:`epf_correct`.
+    """
     return epf_correct(epf_predict(samples, transition, rng), likelihoods, rng, **kwargs)
 
 
