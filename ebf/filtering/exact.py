@@ -45,6 +45,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from fractions import Fraction
 from numbers import Rational
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -79,12 +80,40 @@ _CHUNK = 4096
 # transition models
 # --------------------------------------------------------------------------------------------
 
-def transition_models(frame: Frame | str, transition) -> list[MassFunction]:
+TransitionModels = Mapping[Any, MassFunction] | Sequence[MassFunction] | Any
+
+
+def transition_models(frame: Frame | str, transition: TransitionModels) -> list[MassFunction]:
     """The singleton-conditioned transition models m[x_{t−1}] on Θ_t (Eq. 3.3), in frame order.
 
-    ``transition`` is a mapping label -> :class:`MassFunction`, a sequence of mass functions in
-    frame order, or an object with a ``to_mass_functions(frame)`` method (for example
-    :class:`ebf.FocalSetTransition`). Every model must be normalized and live on ``frame``.
+    Parameters
+    ----------
+    frame : Frame or str
+        Θ (= Θ_t = Θ_{t−1}).
+    transition : mapping, sequence or FocalSetTransition
+        A mapping label -> :class:`MassFunction`, a sequence of mass functions in frame order, or an
+        object with a ``to_mass_functions(frame)`` method (for example
+        :class:`ebf.filtering.FocalSetTransition`). Every model must be normalized and live on ``frame``.
+
+    Returns
+    -------
+    list of MassFunction
+        m[x] for every x in frame order.
+
+    Raises
+    ------
+    EBFError
+        A missing model, the wrong number of models, or a model that is not a MassFunction.
+    FrameMismatchError
+        A model on another frame.
+    MassError
+        A model with mass on ∅.
+
+    Examples
+    --------
+    >>> F = Frame("ab")
+    >>> len(transition_models(F, {"a": MassFunction.vacuous(F), "b": MassFunction.vacuous(F)}))
+    2
     """
     frame = as_frame(frame)
     if hasattr(transition, "to_mass_functions"):
@@ -111,6 +140,13 @@ def transition_models(frame: Frame | str, transition) -> list[MassFunction]:
         if not m.is_normalized:
             raise MassError(f"the transition model for {x!r} has mass {m.conflict_mass} on ∅; transition models must be normalized")
     return models
+
+
+def _check_belief(m: Any, what: str, normalized: bool = True) -> None:
+    if not isinstance(m, MassFunction):
+        raise EBFError(f"the {what} must be a MassFunction, got {type(m).__name__}")
+    if normalized and not m.is_normalized:
+        raise MassError(f"the {what} has mass {m.conflict_mass} on ∅; evidential filtering keeps beliefs normalized (Sect. 3.3)")
 
 
 def _dense_mass(values: np.ndarray, frame: Frame, exact: bool) -> MassFunction:
@@ -159,7 +195,7 @@ def _multilinear(m: np.ndarray, beta: np.ndarray) -> np.ndarray:
 # exact evidential prediction
 # --------------------------------------------------------------------------------------------
 
-def exact_predict(prior: MassFunction, transition) -> MassFunction:
+def exact_predict(prior: MassFunction, transition: TransitionModels | Callable[[np.ndarray], np.ndarray]) -> MassFunction:
     """Exact evidential prediction m[z_{0:t−1}] on Θ_t (Eq. 3.6–3.7), in implicability product form.
 
     For singleton-conditioned transition models m[x] (mapping, sequence, or
@@ -189,6 +225,17 @@ def exact_predict(prior: MassFunction, transition) -> MassFunction:
     MassFunction
         The proposal m[z_{0:t−1}] on Θ_t (exact if the prior and the models are exact).
 
+    Raises
+    ------
+    EBFError
+        ``prior`` not a MassFunction; invalid models (see :func:`transition_models`).
+    MassError
+        A prior with mass on ∅.
+    FrameTooLargeError
+        A frame too large for dense 2^n vectors.
+    ShapeError
+        A set-valued transition returning the wrong shape or dtype.
+
     Examples
     --------
     The artificial model of Sect. 3.5 (Eq. 3.45–3.46) with P_min = 3/5 on a vacuous prior stays vacuous:
@@ -199,9 +246,8 @@ def exact_predict(prior: MassFunction, transition) -> MassFunction:
     >>> exact_predict(MassFunction.vacuous(F), models)["abc"]
     Fraction(1, 1)
     """
+    _check_belief(prior, "prior")
     frame = prior.frame
-    if not prior.is_normalized:
-        raise MassError(f"the prior has mass {prior.conflict_mass} on ∅; evidential filtering keeps beliefs normalized (Sect. 3.3)")
     if callable(transition) and not hasattr(transition, "to_mass_functions"):
         return _predict_set_valued(prior, transition)
     models = transition_models(frame, transition)
@@ -229,12 +275,37 @@ def _predict_set_valued(prior: MassFunction, transition: Callable) -> MassFuncti
     return MassFunction._from_arrays(prior.frame, masks, prior.masses.copy(), prior.exact)
 
 
-def exact_predict_by_f_total(prior: MassFunction, transition) -> MassFunction:
+def exact_predict_by_f_total(prior: MassFunction, transition: TransitionModels) -> MassFunction:
     """Eq. (3.6)–(3.7) literally: Σ_{X_{t−1}} m(X_{t−1}) m[X_{t−1}], with m[X_{t−1}] by Eq. (3.3).
 
     The transition model for each prior focal set is the disjunctive combination of the singleton
     models (:func:`ebf.set_conditional`, Eq. 2.59–2.60). Exponential; the oracle for :func:`exact_predict`.
+
+    Parameters
+    ----------
+    prior : MassFunction
+        m[z_{0:t−1}] on Θ_{t−1} (normalized).
+    transition : mapping, sequence or FocalSetTransition
+        The singleton models (see :func:`transition_models`).
+
+    Returns
+    -------
+    MassFunction
+        The proposal, equal to :func:`exact_predict`'s.
+
+    Raises
+    ------
+    EBFError, MassError, FrameMismatchError
+        As :func:`exact_predict`.
+
+    Examples
+    --------
+    >>> F = Frame("ab")
+    >>> stay = [MassFunction(F, {x: 1}) for x in "ab"]
+    >>> exact_predict_by_f_total(MassFunction(F, {"a": 1}), stay)["a"]
+    Fraction(1, 1)
     """
+    _check_belief(prior, "prior")
     frame = prior.frame
     models = transition_models(frame, transition)
     by_label = dict(zip(frame.labels, models))
@@ -253,7 +324,7 @@ def exact_predict_by_f_total(prior: MassFunction, transition) -> MassFunction:
 # exact evidential correction
 # --------------------------------------------------------------------------------------------
 
-def exact_correct(proposal: MassFunction, likelihoods) -> MassFunction:
+def exact_correct(proposal: MassFunction, likelihoods: ArrayLike | Mapping[Any, Any]) -> MassFunction:
     """Exact evidential correction m[z_{0:t}] = m[z_{0:t−1}] ⊕ m[z_t] (Eq. 3.8–3.10).
 
     m[z_t] is the GBT belief of the likelihoods l(x) = pl[x](z_t) (Eq. 3.9); the combination is done
@@ -264,11 +335,35 @@ def exact_correct(proposal: MassFunction, likelihoods) -> MassFunction:
     Möbius inversion's rounding noise (|m| ~ 1e-15 of either sign) is cleaned up as in
     :func:`exact_predict` rather than rejected as a negative mass.
 
+    Parameters
+    ----------
+    proposal : MassFunction
+        m[z_{0:t−1}] on Θ_t.
+    likelihoods : array_like or mapping
+        l(x) = pl[x](z_t) in [0, 1] for every x (frame order, or label -> value); ints/Fractions
+        with an exact proposal give an exact result.
+
+    Returns
+    -------
+    MassFunction
+        The normalized posterior m[z_{0:t}].
+
     Raises
     ------
+    LikelihoodError
+        Likelihoods outside [0, 1], NaN, or the wrong number of them.
     TotalConflictError
         If z_t is impossible under every focal set of the proposal.
+    FrameTooLargeError
+        A frame too large for dense 2^n vectors.
+
+    Examples
+    --------
+    >>> F = Frame("ab")
+    >>> exact_correct(MassFunction.vacuous(F), [1, 0])["a"]
+    Fraction(1, 1)
     """
+    _check_belief(proposal, "proposal", normalized=False)
     frame = proposal.frame
     lik = likelihood_vector(frame, likelihoods)
     exact = proposal.exact and lik.dtype == object
@@ -292,20 +387,84 @@ def exact_correct(proposal: MassFunction, likelihoods) -> MassFunction:
     return _dense_mass(post / total, frame, exact)
 
 
-def exact_correct_by_dempster(proposal: MassFunction, likelihoods) -> MassFunction:
-    """Eq. (3.10) literally: Dempster's rule of the proposal and the GBT mass function m[z_t] (Eq. 3.9)."""
+def exact_correct_by_dempster(proposal: MassFunction, likelihoods: ArrayLike | Mapping[Any, Any]) -> MassFunction:
+    """Eq. (3.10) literally: Dempster's rule of the proposal and the GBT mass function m[z_t] (Eq. 3.9).
+
+    Parameters
+    ----------
+    proposal : MassFunction
+        m[z_{0:t−1}] on Θ_t.
+    likelihoods : array_like or mapping
+        l(x) = pl[x](z_t), as in :func:`exact_correct`.
+
+    Returns
+    -------
+    MassFunction
+        The posterior, equal to :func:`exact_correct`'s (the oracle).
+
+    Raises
+    ------
+    LikelihoodError, TotalConflictError
+        As :func:`exact_correct`.
+
+    Examples
+    --------
+    >>> F = Frame("ab")
+    >>> exact_correct_by_dempster(MassFunction.vacuous(F), [1, 0])["a"]
+    Fraction(1, 1)
+    """
+    _check_belief(proposal, "proposal", normalized=False)
     return dempster(proposal, gbt(proposal.frame, likelihoods))
 
 
-def exact_update(prior: MassFunction, transition, likelihoods) -> MassFunction:
-    """One exact update (prediction Eq. 3.6–3.7, then correction Eq. 3.8–3.10)."""
+def exact_update(prior: MassFunction, transition: TransitionModels | Callable[[np.ndarray], np.ndarray],
+                 likelihoods: ArrayLike | Mapping[Any, Any]) -> MassFunction:
+    """One exact update: :func:`exact_predict` (Eq. 3.6–3.7), then :func:`exact_correct` (Eq. 3.8–3.10).
+
+    Parameters
+    ----------
+    prior : MassFunction
+        m[z_{0:t−1}] on Θ_{t−1} (normalized).
+    transition : mapping, sequence, FocalSetTransition or callable
+        As in :func:`exact_predict`.
+    likelihoods : array_like or mapping
+        l(x) = pl[x](z_t), as in :func:`exact_correct`.
+
+    Returns
+    -------
+    MassFunction
+        m[z_{0:t}].
+
+    Raises
+    ------
+    EBFError
+        As :func:`exact_predict` and :func:`exact_correct`.
+    """
     return exact_correct(exact_predict(prior, transition), likelihoods)
 
 
-def exact_filter(prior: MassFunction, transition, likelihood_sequence) -> list[MassFunction]:
+def exact_filter(prior: MassFunction, transition: TransitionModels | Callable[[np.ndarray], np.ndarray],
+                 likelihood_sequence: Iterable[ArrayLike]) -> list[MassFunction]:
     """Run the exact evidential filter over a sequence of observations (their likelihood vectors).
 
-    Returns the posterior m[z_{0:t}] after every update (prediction followed by correction).
+    Parameters
+    ----------
+    prior : MassFunction
+        m[z_0] (e.g. vacuous).
+    transition : mapping, sequence, FocalSetTransition or callable
+        As in :func:`exact_predict`.
+    likelihood_sequence : iterable of array_like
+        l_t(x) = pl[x](z_t) for t = 1, 2, ...
+
+    Returns
+    -------
+    list of MassFunction
+        The posterior m[z_{0:t}] after every update (prediction followed by correction).
+
+    Raises
+    ------
+    EBFError
+        As :func:`exact_update`.
     """
     out, m = [], prior
     for lik in likelihood_sequence:
