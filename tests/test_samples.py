@@ -312,3 +312,136 @@ def test_compatible_sample_edge_cases():
     from ebf.recognition.inference import importance_sampling_posteriors
     comp, logw, obs = importance_sampling_posteriors(np.ones((4, 3), dtype=bool), np.zeros((2, 3)), rng)
     assert comp.shape == (0, 3) and logw.size == 0 and obs.size == 0
+
+
+# --------------------------------------------------------------------------------------------
+# compatible samples: chi-square goodness of fit against an independent brute-force law (Eq. 3.23)
+# --------------------------------------------------------------------------------------------
+#
+# The law m[z, X̂](X̃) = η Π_{x∈X̃} l(x) Π_{x∈X̂\X̃} (1 − l(x)), η⁻¹ = 1 − Π_{x∈X̂} (1 − l(x)), is
+# computed here by enumerating every ∅ ≠ X̃ ⊆ X̂ in exact Fraction arithmetic (the float likelihoods
+# converted exactly), sharing no code with ebf. The draws are binned by the set they produce and
+# compared with Pearson's chi-square test (scipy.stats.chisquare), with fixed seeds. Threshold: the
+# test fails if p < 1e-6. Under the right law that happens with probability 1e-6 per test, so a
+# fixed seed that passes is not luck that a reseed would likely break; a wrong law at these sample
+# sizes gives p far below it (checked by test_chi_square_has_power: the transposed product range of
+# the converted thesis text gives p < 1e-100). Bins with an expected count below 5 are pooled.
+
+P_MIN_CHI2 = 1e-6
+
+
+def brute_force_law(Xhat_members, lik):
+    """{frozenset X̃: probability} over every ∅ ≠ X̃ ⊆ X̂ (Eq. 3.23), exact Fractions, by enumeration."""
+    from itertools import combinations
+    members = list(Xhat_members)
+    L = {x: Fr(float(lik[x])) for x in members}
+    law = {}
+    for r in range(1, len(members) + 1):
+        for sub in combinations(members, r):
+            p = Fr(1)
+            for x in members:
+                p *= L[x] if x in sub else 1 - L[x]
+            law[frozenset(sub)] = p
+    total = sum(law.values())  # = 1 − Π (1 − l) = η⁻¹
+    empty = Fr(1)
+    for x in members:
+        empty *= 1 - L[x]
+    assert total == 1 - empty
+    return {A: p / total for A, p in law.items()}
+
+
+def wrong_law(Xhat_members, lik):
+    """The law with the second product over X̃ instead of X̂ \\ X̃ (the converted text's typo): for power."""
+    from itertools import combinations
+    members = list(Xhat_members)
+    law = {}
+    for r in range(1, len(members) + 1):
+        for sub in combinations(members, r):
+            p = Fr(1)
+            for x in sub:
+                p *= Fr(float(lik[x])) * (1 - Fr(float(lik[x])))
+            law[frozenset(sub)] = p
+    total = sum(law.values())
+    return {A: p / total for A, p in law.items()}
+
+
+def chi_square_p(draws, law):
+    """p-value of Pearson's test of the rows of ``draws`` (bool (K, N)) against ``law``; bins < 5 pooled."""
+    from scipy.stats import chisquare
+    K = draws.shape[0]
+    law = {A: p for A, p in law.items() if p > 0}
+    counts = Counter(frozenset(np.flatnonzero(row).tolist()) for row in draws)
+    assert set(counts) <= set(law), "a draw outside the support of Eq. 3.23 (∅, not a subset of X̂, or probability 0)"
+    sets = sorted(law, key=lambda A: (len(A), sorted(A)))
+    expected = np.array([float(law[A]) * K for A in sets])
+    observed = np.array([counts.get(A, 0) for A in sets], dtype=float)
+    small = expected < 5
+    if small.any():
+        expected = np.append(expected[~small], expected[small].sum())
+        observed = np.append(observed[~small], observed[small].sum())
+    expected *= observed.sum() / expected.sum()  # the pooled float sums differ from K by rounding only
+    return float(chisquare(observed, expected).pvalue)
+
+
+CHI2_CASES = [  # (N, members of X̂, likelihoods on all N elements)
+    (5, (0, 1, 3, 4), [0.9, 0.2, 0.5, 0.05, 0.6]),
+    (6, (0, 1, 2, 3, 4, 5), [0.3, 0.7, 0.1, 0.5, 0.9, 0.2]),  # X̂ = Θ, every bin populated
+    (5, (0, 1, 3, 4), [2e-3, 1e-3, 0.5, 4e-3, 1e-3]),  # tiny likelihoods: without η almost always ∅
+    (40, (3, 17, 22, 39), [0.35] * 40),  # sparse samples on a larger state: the gathered Bernoulli branch
+    (5, (0, 2, 4), [1.0, 0.5, 0.4, 0.5, 0.7]),  # l = 1: that element is always in X̃
+]
+
+
+def _rows(N, members, K):
+    X = np.zeros((K, N), dtype=bool)
+    X[:, list(members)] = True
+    return X
+
+
+@pytest.mark.parametrize("case", range(len(CHI2_CASES)))
+def test_compatible_sample_chi_square_one_vector(case):
+    """One likelihood vector for all samples (the filter's calling form)."""
+    N, members, lik = CHI2_CASES[case]
+    K = 50_000
+    draws = compatible_sample(_rows(N, members, K), np.array(lik), np.random.default_rng(100 + case))
+    p = chi_square_p(draws, brute_force_law(members, lik))
+    assert p > P_MIN_CHI2, p
+
+
+@pytest.mark.parametrize("form", ["rows", "which"])
+def test_compatible_sample_chi_square_per_sample_and_which(form):
+    """Per-sample likelihood rows, and rows picked by ``which``: all CHI2_CASES of one state size in
+    one call, rows interleaved; each group follows its own law."""
+    cases = [c for c in CHI2_CASES if c[0] == 5]
+    Kg = 30_000
+    N = 5
+    group = np.arange(len(cases) * Kg) % len(cases)
+    X = np.concatenate([_rows(N, m, 1) for _, m, _ in cases])[group]
+    L = np.array([l for _, _, l in cases], dtype=float)
+    rng = np.random.default_rng(7)
+    draws = compatible_sample(X, L[group], rng) if form == "rows" else compatible_sample(X, L, rng, which=group)
+    for g, (_, members, lik) in enumerate(cases):
+        p = chi_square_p(draws[group == g], brute_force_law(members, lik))
+        assert p > P_MIN_CHI2, (g, p)
+
+
+def test_compatible_sample_chi_square_structured_state_and_mixed_sets():
+    """Different X̂ in one call on a structured (2, 3) state with one shared likelihood array."""
+    lik = np.array([[0.6, 0.1, 0.45], [0.8, 0.3, 0.05]])
+    flat_lik = lik.ravel()
+    sets = [(0, 1, 2), (1, 4, 5), (0, 2, 3, 5)]
+    Kg = 30_000
+    group = np.arange(len(sets) * Kg) % len(sets)
+    X = np.concatenate([_rows(6, s, 1) for s in sets])[group].reshape(-1, 2, 3)
+    draws = compatible_sample(X, lik, np.random.default_rng(8)).reshape(-1, 6)
+    for g, members in enumerate(sets):
+        p = chi_square_p(draws[group == g], brute_force_law(members, flat_lik))
+        assert p > P_MIN_CHI2, (members, p)
+
+
+def test_chi_square_has_power():
+    """The test distinguishes the right law from the transposed product range at these sizes."""
+    N, members, lik = CHI2_CASES[0]
+    draws = compatible_sample(_rows(N, members, 50_000), np.array(lik), np.random.default_rng(100))
+    assert chi_square_p(draws, wrong_law(members, lik)) < 1e-100
+    assert brute_force_law(members, lik) != wrong_law(members, lik)
