@@ -42,7 +42,7 @@ def test_artificial_simulation_follows_pignistic_transformation():
 
 
 def test_timed_filter_runs_reports_errors_near_iid():
-    res = artificial.timed_filter_runs(4, [200], 2, np.random.default_rng(1), steps=5)
+    res = artificial.timed_filter_runs(4, [200], 2, 1, steps=5)
     assert set(res["time"]) == {"exact", 200} and set(res["cpu_min"]) == {200}
     assert 0 < res["cpu_min"][200] <= res["time_min"][200] * 1.05 + 1e-3  # one thread computes no faster than the clock
     # the sequential estimate is within a few times the i.i.d. RMS error sqrt((1 − Σm²)/K)
@@ -179,3 +179,48 @@ def test_filters_run_on_a_small_grid():
     assert np.allclose(bf["destination_p"].sum(axis=1), 1)
     with pytest.raises(ebf.EBFError):
         tracking.simulate(np.random.default_rng(0), destination="up")
+
+
+# -- repetitions through ebf.run_repetitions: identical to serial on any executor ---------------------
+
+def test_fig38_repetitions_identical_on_thread_and_process_pools():
+    """Each repetition is seeded by its arguments, so the errors (not the timings) are identical."""
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+    args = [(5, (50, 200), [3, r], 4, True, 0.6) for r in range(3)]
+    serial = [artificial.filter_run(*a) for a in args]
+    with ThreadPoolExecutor(2) as pool:
+        threads = ebf.run_repetitions(artificial.filter_run, args, pool)
+    with ProcessPoolExecutor(2) as pool:
+        procs = ebf.run_repetitions(artificial.filter_run, args, pool)
+    for a, b, c in zip(serial, threads, procs):
+        assert a["error"] == b["error"] == c["error"] and a["iid_rms"] == b["iid_rms"] == c["iid_rms"]
+    agg = artificial.timed_filter_runs(5, (50, 200), 3, 3, steps=4, workers=2)
+    assert agg["error"][50] == np.mean([r["error"][50] for r in serial])
+
+
+def test_fig312_repetitions_identical_on_thread_and_process_pools():
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+    args = [(pi, 100 + r, 200 + r, 10, 4) for pi in (0.0, 0.5) for r in range(2)]
+    serial = [tracking.mean_errors(*a) for a in args]
+    with ThreadPoolExecutor(2) as pool:
+        threads = ebf.run_repetitions(tracking.mean_errors, args, pool)
+    with ProcessPoolExecutor(2) as pool:
+        procs = ebf.run_repetitions(tracking.mean_errors, args, pool)
+    assert serial == threads == procs
+    # and the repetition is what the chapter's loop computed before: the same seeds, the same filters
+    run = tracking.simulate(np.random.default_rng(101), steps=4, pi_r=0.5)
+    assert serial[3]["epf"] == tracking.track_epf(run, 10, np.random.default_rng(201))["error"].mean()
+    assert serial[3]["bf"] == tracking.track_bayes_grid(run)["error"].mean()
+
+
+def test_track_epf_focal_size_and_ignorance_are_consistent():
+    """focal_size is E|X| of the position projection; bel_pl_gap = E|X| − P(|X| = 1) ≥ 0 (Σ pl − Σ bel)."""
+    run = tracking.simulate(np.random.default_rng(5), steps=6, pi_r=0.1, H=20, W=20, start=(10, 1))
+    seen = {}
+    res = tracking.track_epf(run, 50, np.random.default_rng(6), callback=lambda t, X: seen.__setitem__(t, X.copy()))
+    for t, X in seen.items():
+        pos = ebf.project_samples(X, (1, 2)).reshape(50, -1)
+        size = pos.sum(axis=1)
+        assert np.isclose(res["focal_size"][t - 1], size.mean())
+        assert np.isclose(res["bel_pl_gap"][t - 1], size.mean() - np.mean(size == 1))
+    assert np.all(res["bel_pl_gap"] >= 0) and np.all(res["focal_size_se"] >= 0)
