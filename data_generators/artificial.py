@@ -18,21 +18,41 @@ is one repetition (module-level, so :func:`ebf.run_repetitions` can send it to a
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass
 from fractions import Fraction
 from numbers import Rational
 
 import numpy as np
+import scipy.sparse as sp
 
 import ebf
-from ebf.validation import check_count, check_index, check_real
+from ebf.validation import check_count, check_real
 
 __all__ = ["P_MIN", "ArtificialRun", "frame", "transition_models", "focal_set_transition", "likelihood",
            "simulate", "filter_run", "timed_filter_runs"]
 
 P_MIN = 0.6
+
+
+#: the largest state space and number of steps accepted (the frame's labels and the loops are Python objects)
+MAX_STATES = 10**6
+MAX_STEPS = 10**7
+
+
+def _n(n: object) -> int:
+    n = check_count(n, "n (the number of states)", minimum=1)
+    if n > MAX_STATES:
+        raise ebf.FrameTooLargeError(f"n = {n} states is more than this generator supports ({MAX_STATES})")
+    return n
+
+
+def _seed(seed: object) -> int | list[int]:
+    """A seed for numpy.random.default_rng: a non-negative int or a non-empty sequence of them."""
+    if isinstance(seed, (list, tuple)) and seed:
+        return [check_count(s, "a seed entry") for s in seed]
+    return check_count(seed, "seed (a non-negative integer, or a list of them)")
 
 
 def _p_min(p_min: float | Fraction) -> float | Fraction:
@@ -63,7 +83,7 @@ def frame(n: int) -> ebf.Frame:
     >>> frame(3).labels
     ('s0', 's1', 's2')
     """
-    n = check_count(n, "n (the number of states)", minimum=1)
+    n = _n(n)
     return ebf.Frame([f"s{i}" for i in range(n)])
 
 
@@ -92,7 +112,7 @@ def transition_models(n: int, p_min: float | Fraction = P_MIN) -> list[ebf.MassF
     >>> transition_models(2, Fraction(3, 5))[0]["s0"]
     Fraction(3, 5)
     """
-    n = check_count(n, "n (the number of states)", minimum=1)
+    n = _n(n)
     if n < 2:
         raise ebf.EBFError(f"the artificial model needs n >= 2 states ({{x}} and Θ must differ), got n = {n}")
     p_min = _p_min(p_min)
@@ -121,9 +141,9 @@ def focal_set_transition(n: int, p_min: float = P_MIN) -> ebf.filtering.FocalSet
     EBFError
         Invalid n or p_min.
     """
-    n = check_count(n, "n (the number of states)", minimum=1)
+    n = _n(n)
     p_min = float(_p_min(p_min))
-    pool = np.vstack([np.eye(n, dtype=bool), np.ones((1, n), dtype=bool)])
+    pool = sp.vstack([sp.identity(n, dtype=np.float32, format="csr"), sp.csr_matrix(np.ones((1, n), dtype=np.float32))])
     index = np.stack([np.arange(n), np.full(n, n)], axis=1)
     masses = np.tile([p_min, 1 - p_min], (n, 1))
     return ebf.filtering.FocalSetTransition(pool, index, masses)
@@ -158,8 +178,10 @@ def likelihood(z: int, n: int, p_min: float = P_MIN) -> np.ndarray:
     >>> likelihood(1, 3)
     array([0.4, 1. , 0.4])
     """
-    n = check_count(n, "n (the number of states)", minimum=1)
-    z = int(check_index(z, n, "z (the observed state)"))
+    n = _n(n)
+    z = check_count(z, "z (the observed state)")
+    if z >= n:
+        raise ebf.SubsetError(f"z must be a state in [0, {n}), got {z}")
     lik = np.full(n, 1 - float(_p_min(p_min)))
     lik[z] = 1.0
     return lik
@@ -228,8 +250,10 @@ def simulate(n: int, steps: int, rng: np.random.Generator, p_min: float = P_MIN)
     ((4,), (3,))
     """
     ebf.check_rng(rng)
-    n = check_count(n, "n (the number of states)", minimum=1)
+    n = _n(n)
     steps = check_count(steps, "steps")
+    if steps > MAX_STEPS:
+        raise ebf.ShapeError(f"steps = {steps} is more than {MAX_STEPS}")
     p_min = float(_p_min(p_min))
     states = np.empty(steps + 1, dtype=np.int64)
     states[0] = rng.integers(n)
@@ -238,6 +262,15 @@ def simulate(n: int, steps: int, rng: np.random.Generator, p_min: float = P_MIN)
         states[t] = _pignistic_draw(np.array(states[t - 1]), n, p_min, rng)
         obs[t - 1] = _pignistic_draw(np.array(states[t]), n, p_min, rng)
     return ArtificialRun(n, states, obs, p_min)
+
+
+def _counts(sample_counts: object) -> list[int]:
+    if isinstance(sample_counts, (str, bytes)) or not isinstance(sample_counts, Iterable):
+        raise ebf.EBFError(f"sample_counts must be a sequence of sample counts K, got {sample_counts!r}")
+    counts = [check_count(K, "K (a sample count)", minimum=1) for K in sample_counts]
+    if any(K > 10**7 for K in counts):
+        raise ebf.ShapeError("a sample count above 10^7 would not fit in memory")
+    return counts
 
 
 def filter_run(n: int, sample_counts: Sequence[int], seed: int | Sequence[int], steps: int = 10, exact: bool = True,
@@ -278,8 +311,10 @@ def filter_run(n: int, sample_counts: Sequence[int], seed: int | Sequence[int], 
     EBFError
         Invalid arguments.
     """
-    rng = np.random.default_rng(seed)
-    counts = [check_count(K, "K (a sample count)", minimum=1) for K in sample_counts]
+    rng = np.random.default_rng(_seed(seed))
+    counts = _counts(sample_counts)
+    if not isinstance(exact, (bool, np.bool_)):
+        raise ebf.EBFError(f"exact must be True or False, got {exact!r}")
     liks = simulate(n, check_count(steps, "steps", minimum=1), rng, p_min).likelihoods()
     tr = focal_set_transition(n, p_min)
     out: dict = {"time": {}, "cpu": {}}
@@ -354,8 +389,10 @@ def timed_filter_runs(n: int, sample_counts: Sequence[int], runs: int, seed: int
     ['cpu_min', 'error', 'error_se', 'iid_rms', 'n', 'time', 'time_min']
     """
     runs = check_count(runs, "runs", minimum=1)
+    if runs > MAX_STEPS:
+        raise ebf.ShapeError(f"runs = {runs} is more than {MAX_STEPS}")
     seed = check_count(seed, "seed")
-    counts = tuple(check_count(K, "K (a sample count)", minimum=1) for K in sample_counts)
+    counts = tuple(_counts(sample_counts))
     if executor is not None:
         workers = None
     results = ebf.run_repetitions(filter_run, [(n, counts, [seed, r], steps, exact, p_min) for r in range(runs)],

@@ -24,6 +24,7 @@ states, bearings, likelihood maps and parameters) for other implementations.
 from __future__ import annotations
 
 import argparse
+import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -91,6 +92,16 @@ def _shift(a: np.ndarray, dy: int, dx: int) -> np.ndarray:
     return out
 
 
+MAX_CELLS = 10**7  # the largest grid (H·W) and number of steps accepted
+
+
+def _side(v: object, name: str) -> int:
+    v = check_count(v, name, minimum=1)
+    if v > MAX_CELLS:
+        raise ebf.FrameTooLargeError(f"{name} = {v} is larger than this generator supports")
+    return v
+
+
 def _check_state(a: np.ndarray, what: str) -> None:
     if a.ndim < 3 or a.shape[-3] != 4 or 0 in a.shape[-2:]:
         raise ebf.ShapeError(f"{what} must have shape (..., 4, H, W) (destination, y, x) with H, W >= 1, got {a.shape}")
@@ -156,8 +167,7 @@ def evidential_focal_set_transition(H: int, W: int) -> ebf.filtering.FocalSetTra
     EBFError
         H or W not a positive integer, or 4HW > 4096 (the dense pool would be too large).
     """
-    H = check_count(H, "H", minimum=1)
-    W = check_count(W, "W", minimum=1)
+    H, W = _side(H, "H"), _side(W, "W")
     N = 4 * H * W
     if N > 4096:
         raise ebf.FrameTooLargeError(f"a focal-set transition on {N} states needs a dense {N}×{N} pool; use "
@@ -238,8 +248,7 @@ def bayes_sampler(H: int = GRID, W: int = GRID, pause_prob: float = 0.5
     EBFError
         Invalid H, W or pause_prob (and, when called, particles outside the grid or no Generator).
     """
-    H = check_count(H, "H", minimum=1)
-    W = check_count(W, "W", minimum=1)
+    H, W = _side(H, "H"), _side(W, "W")
     pause_prob = check_real(pause_prob, "pause_prob", low=0.0, high=1.0)
 
     def sample(particles: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -353,8 +362,9 @@ def likelihood_map(z: float, H: int = GRID, W: int = GRID, sensor: ArrayLike | N
         Invalid z, grid size, sensor or σ.
     """
     z = check_real(z, "z (the bearing)")
-    H = check_count(H, "H", minimum=1)
-    W = check_count(W, "W", minimum=1)
+    H, W = _side(H, "H"), _side(W, "W")
+    if H * W > MAX_CELLS:
+        raise ebf.FrameTooLargeError(f"a {H}×{W} grid is larger than this generator supports")
     sensor = _default_sensor(H, W) if sensor is None else _sensor(sensor)
     yy, xx = np.mgrid[0:H, 0:W]
     pos = bearing_plausibility(z, bearing(yy, xx, sensor), sigma)
@@ -402,7 +412,9 @@ class TrackingRun:
 
     def likelihood(self, t: int) -> np.ndarray:
         """Likelihood map (4, H, W) of bearing z_{t+1} (t = 0 … T−1)."""
-        t = int(ebf.validation.check_index(t, self.steps, "t (a step index)"))
+        t = check_count(t, "t (a step index)")
+        if t >= self.steps:
+            raise ebf.SubsetError(f"t must be a step index in [0, {self.steps}), got {t}")
         if not self._liks:
             _, H, W = self.shape
             self._liks.extend(likelihood_map(z, H, W, self.sensor, self.sigma) for z in self.bearings)
@@ -459,11 +471,14 @@ def simulate(rng: np.random.Generator, steps: int = 100, pi_r: float = 0.1, star
     """
     ebf.check_rng(rng)
     steps = check_count(steps, "steps")
+    if steps > MAX_CELLS:
+        raise ebf.ShapeError(f"steps = {steps} is more than {MAX_CELLS}")
     pi_r = check_real(pi_r, "pi_r (a probability)", low=0.0, high=1.0)
     sigma = check_real(sigma, "sigma", low=0.0, low_open=True)
     check_option(destination, DESTINATIONS, "destination")
-    H = check_count(H, "H", minimum=1)
-    W = check_count(W, "W", minimum=1)
+    H, W = _side(H, "H"), _side(W, "W")
+    if H * W > MAX_CELLS:
+        raise ebf.FrameTooLargeError(f"a {H}×{W} grid is larger than this generator supports")
     st = np.asarray(start)
     if st.shape != (2,) or st.dtype == bool or st.dtype.kind not in "iu":
         raise ebf.SubsetError(f"start must be a (y, x) pair of integer cells, got {start!r}")
@@ -499,10 +514,16 @@ def save(run: TrackingRun, path: str) -> None:
     """
     if not isinstance(run, TrackingRun):
         raise ebf.EBFError(f"run must be a TrackingRun, got {type(run).__name__}")
+    _check_path(path)
     liks = np.stack([run.likelihood(t)[0] for t in range(run.steps)])
     np.savez_compressed(path, states=run.states, bearings=run.bearings, likelihoods=liks, pi_r=run.pi_r,
                         sensor=np.asarray(run.sensor), sigma=run.sigma, shape=np.asarray(run.shape),
                         destinations=np.asarray(DESTINATIONS), seed=-1 if run.seed is None else run.seed)
+
+
+def _check_path(path: object) -> None:
+    if not isinstance(path, (str, os.PathLike)):
+        raise ebf.EBFError(f"path must be a file name (str or os.PathLike), got {type(path).__name__}")
 
 
 def load(path: str) -> TrackingRun:
@@ -524,6 +545,7 @@ def load(path: str) -> TrackingRun:
     OSError
         The file cannot be read.
     """
+    _check_path(path)
     with np.load(path) as f:
         missing = [k for k in ("states", "bearings", "pi_r", "sensor", "sigma", "shape", "seed") if k not in f.files]
         if missing:
@@ -625,7 +647,7 @@ def track_epf(run: TrackingRun, K: int, rng: np.random.Generator, *, snapshots: 
         Invalid run, K, options or rng.
     """
     _check_run(run)
-    K = check_count(K, "K (the number of samples)", minimum=1)
+    K = _side(K, "K (the number of samples)")
     ebf.check_rng(rng)
     snapshots = set(int(t) for t in snapshots)
     X = ebf.vacuous_samples(K, run.shape)
@@ -710,7 +732,7 @@ def track_bpf(run: TrackingRun, K: int, rng: np.random.Generator, *, method: str
         Invalid run, K, method or rng.
     """
     _check_run(run)
-    K = check_count(K, "K (the number of particles)", minimum=1)
+    K = _side(K, "K (the number of particles)")
     ebf.check_rng(rng)
     check_option(method, ("multinomial", "systematic"), "method")
     _, H, W = run.shape
@@ -763,6 +785,9 @@ def mean_errors(pi_r: float, data_seed: int, filter_seed: int, K: int = 100, ste
     >>> sorted(r)
     ['bf', 'epf', 'pi_r']
     """
+    data_seed = check_count(data_seed, "data_seed")
+    filter_seed = check_count(filter_seed, "filter_seed")
+    steps = _side(steps, "steps")
     run = simulate(np.random.default_rng(data_seed), steps=steps, pi_r=pi_r)
     epf = track_epf(run, K, np.random.default_rng(filter_seed))["error"].mean()
     bf = track_bayes_grid(run)["error"].mean()

@@ -69,6 +69,17 @@ __all__ = [
 ]
 
 
+#: the largest sample count accepted (10^8 samples of even one element are 100 MB; more is a typo)
+MAX_SAMPLES = 10**8
+
+
+def _sample_count(K: object, name: str = "K (the number of samples)", minimum: int = 0) -> int:
+    K = check_count(K, name, minimum=minimum)
+    if K > MAX_SAMPLES:
+        raise ShapeError(f"{name} = {K} is more than {MAX_SAMPLES} samples, which would not fit in memory")
+    return K
+
+
 def as_sample_matrix(samples: np.ndarray) -> np.ndarray:
     """A sample set as a (K, |Θ|) boolean matrix: the trailing (state) axes are flattened.
 
@@ -176,11 +187,13 @@ def vacuous_samples(K: int, state_shape: int | Sequence[int]) -> np.ndarray:
     array([[ True,  True,  True],
            [ True,  True,  True]])
     """
-    K = check_count(K, "K (the number of samples)", minimum=1)
+    K = _sample_count(K, minimum=1)
     dims = [state_shape] if np.ndim(state_shape) == 0 else list(np.asarray(state_shape, dtype=object).ravel())
     shape = tuple(check_count(d, "a dimension of state_shape", minimum=1) for d in dims)
     if not shape:
         raise ShapeError("state_shape must name at least one dimension")
+    if K * int(np.prod([float(d) for d in shape])) > 8 * MAX_SAMPLES:
+        raise ShapeError(f"{K} samples of shape {shape} would not fit in memory")
     return np.ones((K, *shape), dtype=bool)
 
 
@@ -217,7 +230,7 @@ def sample_focal_sets(m: MassFunction, K: int, rng: np.random.Generator, *, as_m
     (4, 2)
     """
     check_rng(rng)
-    K = check_count(K, "K (the number of samples)")
+    K = _sample_count(K)
     if not isinstance(m, MassFunction):
         raise EBFError(f"m must be a MassFunction, got {type(m).__name__}")
     p = m.masses.astype(float)
@@ -257,7 +270,7 @@ def quantized_focal_sets(m: MassFunction, K: int, rng: np.random.Generator, *, a
         No Generator given.
     """
     check_rng(rng)
-    K = check_count(K, "K (the number of samples)", minimum=1)
+    K = _sample_count(K, minimum=1)
     if not isinstance(m, MassFunction):
         raise EBFError(f"m must be a MassFunction, got {type(m).__name__}")
     idx = resample(m.masses.astype(float), K, rng, method="systematic")
@@ -854,7 +867,7 @@ def resample(weights: ArrayLike, K: int, rng: np.random.Generator, method: str =
     """
     check_rng(rng)
     check_option(method, RESAMPLING_METHODS, "method")
-    K = check_count(K, "K (the number of draws)")
+    K = _sample_count(K, "K (the number of draws)")
     raw = np.asarray(weights)
     if raw.dtype == bool or raw.dtype.kind not in "iuf":
         raise MassError(f"weights must be real numbers, got dtype {raw.dtype}")

@@ -29,8 +29,8 @@ def _as_particles(particles: ArrayLike, n_states: int | None = None) -> np.ndarr
     x = np.asarray(particles)
     if x.dtype == bool or x.dtype.kind not in "iu":
         raise SubsetError(f"particles must be integer state indices, got dtype {x.dtype}")
-    if x.size == 0:
-        raise ShapeError("there are no particles (K = 0); a particle filter needs K >= 1")
+    if x.ndim == 0 or x.size == 0:
+        raise ShapeError(f"particles must be a non-empty array of state indices (K >= 1), got shape {x.shape}")
     if n_states is not None:
         check_index(x, n_states, "particles (state indices)")
     return x.astype(np.int64, copy=False)
@@ -192,5 +192,7 @@ def particle_distribution(particles: ArrayLike, n_states: int) -> np.ndarray:
     array([0.25, 0.  , 0.75])
     """
     n_states = check_count(n_states, "n_states", minimum=1)
+    if n_states > 10**9:
+        raise ShapeError(f"n_states = {n_states} states would not fit in memory")
     x = _as_particles(particles, n_states).ravel()
     return np.bincount(x, minlength=n_states) / x.size

@@ -142,6 +142,14 @@ def transition_models(frame: Frame | str, transition: TransitionModels) -> list[
     return models
 
 
+def _sequence(seq: Any) -> Iterable[Any]:
+    """A sequence of likelihood vectors (one per observation), checked to be iterable (not one vector's number)."""
+    if isinstance(seq, (str, bytes)) or not isinstance(seq, Iterable) or np.ndim(seq) == 0 and not hasattr(seq, "__next__"):
+        raise LikelihoodError(f"likelihood_sequence must be a sequence of likelihood vectors (one per observation), "
+                              f"got {type(seq).__name__}")
+    return seq
+
+
 def _check_belief(m: Any, what: str, normalized: bool = True) -> None:
     if not isinstance(m, MassFunction):
         raise EBFError(f"the {what} must be a MassFunction, got {type(m).__name__}")
@@ -467,7 +475,7 @@ def exact_filter(prior: MassFunction, transition: TransitionModels | Callable[[n
         As :func:`exact_update`.
     """
     out, m = [], prior
-    for lik in likelihood_sequence:
+    for lik in _sequence(likelihood_sequence):
         m = exact_update(m, transition, lik)
         out.append(m)
     return out
@@ -654,7 +662,7 @@ def bayes_filter(prior: ArrayLike, transition: ArrayLike | Callable[[np.ndarray]
         As :func:`bayes_predict` and :func:`bayes_correct`.
     """
     out, p = [], _as_prob(prior, "prior probabilities")
-    for lik in likelihood_sequence:
+    for lik in _sequence(likelihood_sequence):
         p = bayes_correct(bayes_predict(p, transition), lik)
         out.append(p)
     return out

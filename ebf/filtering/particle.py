@@ -320,6 +320,8 @@ def epf_correct(samples: np.ndarray, likelihoods: ArrayLike, rng: np.random.Gene
     check_option(on_total_conflict, ("raise", "vacuous"), "on_total_conflict")
     if size is not None:
         size = check_count(size, "size (the number of output samples)")
+        if size > 10**8:
+            raise ShapeError(f"size = {size} output samples would not fit in memory")
     X = np.asarray(samples)
     flat = as_sample_matrix(X)
     K, N = flat.shape
