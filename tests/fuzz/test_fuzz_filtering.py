@@ -11,6 +11,7 @@ sampled algorithms also run at |Θ| = 40 000 (the tracking grid) with K = 1 and 
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 from fractions import Fraction
@@ -516,9 +517,8 @@ def test_invalid_arguments_raise_ebf_errors(name, data):
         args[where] = bad
     else:
         kwargs[where] = bad
-    if isinstance(bad, np.ndarray):
-        bad = bad.copy()
-    ok, out = call_rejecting(fn, *args, **kwargs)
+    with tempfile.TemporaryDirectory() as d, contextlib.chdir(d):  # a garbage path string is a valid file name
+        ok, out = call_rejecting(fn, *args, **kwargs)
     if ok:
         assert_no_nan(out, name)
 
@@ -569,6 +569,12 @@ def test_sample_counts_zero_and_one(K):
 def test_every_argument_against_every_garbage_value():
     """Exhaustive companion of the sampled test above: each slot of each valid call × each GARBAGE value."""
     failures = []
+    with tempfile.TemporaryDirectory() as d, contextlib.chdir(d):  # a garbage path string is a valid file name
+        _garbage_loop(failures)
+    assert not failures, f"{len(failures)} calls failed:\n" + "\n".join(failures)
+
+
+def _garbage_loop(failures: list) -> None:
     for name, (fn, args, kwargs) in VALID.items():
         slots = [("arg", i) for i in range(len(args))] + [("kw", k) for k in kwargs]
         for kind, where in slots:
@@ -584,4 +590,3 @@ def test_every_argument_against_every_garbage_value():
                         assert_no_nan(out, name)
                 except Exception as err:  # collect which calls broke, then fail with all of them
                     failures.append(f"{name} with {kind} {where} = {bad!r}: {type(err).__name__}: {str(err)[:120]}")
-    assert not failures, f"{len(failures)} calls failed:\n" + "\n".join(failures)
