@@ -13,6 +13,7 @@ import math
 import os
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, settings
 
 import ebf
@@ -22,6 +23,12 @@ FUZZ_EXAMPLES = 400 if LONG else 25
 
 fuzz = settings(max_examples=FUZZ_EXAMPLES, deadline=None, derandomize=not LONG,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
+
+
+@pytest.fixture(autouse=True)
+def _in_a_scratch_directory(tmp_path, monkeypatch):
+    """Fuzzed file arguments (a garbage path such as "a") must not write into the repository."""
+    monkeypatch.chdir(tmp_path)
 
 
 def call_rejecting(fn, *args, **kwargs):
