@@ -771,10 +771,8 @@ def pignistic_occupancy(m: ArrayLike, on_total_conflict: str = "vacuous") -> np.
 
     Parameters
     ----------
-    m : array_like (..., 4)
-        Valid cells.
-    on_total_conflict : {"vacuous", "raise"}
-        What a cell with m(∅) = 1 becomes.
+    m, on_total_conflict
+        As :func:`normalized_cells`.
 
     Returns
     -------
@@ -795,10 +793,8 @@ def pignistic_cells(m: ArrayLike, on_total_conflict: str = "vacuous") -> np.ndar
 
     Parameters
     ----------
-    m : array_like (..., 4)
-        Valid cells.
-    on_total_conflict : {"vacuous", "raise"}
-        What a cell with m(∅) = 1 becomes.
+    m, on_total_conflict
+        As :func:`normalized_cells`.
 
     Returns
     -------
