@@ -358,7 +358,7 @@ BAD_DTS = [-0.1, np.nan, np.inf, "0.1", None, True, -1e-300]
 def test_motion_refuses_bad_input(bad_x, bad_u, bad_dt, x, u):
     rng = np.random.default_rng(0)
     model = slam.MotionModel()
-    x = x[:3] if len(x) != 4 else x    # (4, 2) controls must not broadcast against the poses
+    x = np.tile(x, (3, 1))[:3]            # three poses: (4, 2) controls must not broadcast against them
     for args in ((bad_x, u, 0.1), (x, bad_u, 0.1), (x, u, bad_dt)):
         for fn, extra in ((slam.motion_g, ()), (slam.sample_motion, (model, rng))):
             ok, err = call_rejecting(fn, *args, *extra)
@@ -376,7 +376,10 @@ def test_motion_refuses_bad_input(bad_x, bad_u, bad_dt, x, u):
     assert not call_rejecting(model.covariance, bad_dt)[0]
     for n in (0, -1, 2.5, True, "2", None):
         assert not call_rejecting(slam.sample_paths, x[0], np.zeros((2, 2)), 0.1, model, n, rng)[0]
-    for start, us in ((bad_x, np.zeros((2, 2))), (x[0], bad_u), (x[0], np.zeros((2, 3))), (x[0], np.zeros(2))):
+    path_cases = [(bad_x, np.zeros((2, 2))), (x[0], np.zeros((2, 3))), (x[0], np.zeros(2))]
+    if np.shape(bad_u) != (4, 2):             # four zero controls are a valid (T, 2) sequence of controls
+        path_cases.append((x[0], bad_u))
+    for start, us in path_cases:
         assert not call_rejecting(slam.sample_paths, start, us, 0.1, model, 2, rng)[0]
     assert not call_rejecting(slam.sample_paths, x[0], np.zeros((2, 2)), bad_dt, model, 2, rng)[0]
     for a in (np.nan, [0.0, np.inf], "a", None, [True]):
