@@ -557,7 +557,7 @@ class EvidentialFastSLAM:
             e, o, f, t = cur[..., EMPTY], cur[..., OCC], cur[..., FREE], cur[..., THETA]
             l = cause_plausibility(zg[:, None], mu, sonar.sigma_z)                  # (4.36); 0 on padding (μ = ∞)
             if self.rule in ("conjunctive", "cautious"):                          # maps with conflict
-                _, no, nf, nt = normalize_channels((e, o, f, t), "vacuous")               # Sect. 4.4.2
+                _, no, nf, nt = normalize_channels((e, o, f, t), "vacuous", check=False)  # Sect. 4.4.2; own map
             else:                                                                 # m(∅) = 0 already
                 no, nf, nt = o, f, t
             w = importance_weight_kernel(zg, l, no, nf, nt, sonar)                          # (4.42)–(4.49)
@@ -567,7 +567,7 @@ class EvidentialFastSLAM:
             occ, free = inverse_model_kernel(zg, l, sonar, scale)                      # (4.50)–(4.65)
             theta = 1 - occ - free
             np.clip(theta, 0.0, 1.0, out=theta)
-            new = combine_channels((e, o, f, t), (0.0, occ, free, theta), self.rule)   # (4.19)
+            new = combine_channels((e, o, f, t), (0.0, occ, free, theta), self.rule, check=(False, True))  # (4.19)
             out = np.empty(rows.shape + (4,))
             out[..., EMPTY], out[..., OCC], out[..., FREE], out[..., THETA] = new
             np.put(store.pool_rows, rows, out.view(_CELL).reshape(rows.shape))
