@@ -38,6 +38,7 @@ __all__ = [
     "OptionError",
     "ShapeError",
     "RandomStateError",
+    "ParameterError",
 ]
 
 
@@ -92,3 +93,8 @@ class ShapeError(EBFError):
 
 class RandomStateError(EBFError):
     """No explicit ``numpy.random.Generator`` was passed where randomness is needed."""
+
+
+class ParameterError(EBFError):
+    """A scalar parameter (a count, a rate, a tolerance, a logarithm's base ...) is not a number of the
+    right kind or lies outside its range."""

@@ -22,8 +22,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError, TotalConflictError
+from .errors import (AccuracyError, DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError,
+                     TotalConflictError)
 from .frame import Frame, SubsetLike, mask_dtype, popcount
+from .validation import as_masses, check_option, check_real
 from . import transforms as T
 
 __all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame"]
@@ -47,7 +49,8 @@ def same_frame(*ms: "MassFunction") -> Frame:
     """The common frame of ``ms``; :class:`FrameMismatchError` if they differ."""
     for m in ms:
         if not isinstance(m, MassFunction):
-            raise TypeError(f"expected MassFunction, got {type(m).__name__}")
+            raise MassError(f"expected a MassFunction, got {type(m).__name__}; build one with "
+                            "ebf.MassFunction(frame, {subset: mass, ...})")
     frame = ms[0].frame
     for m in ms[1:]:
         if m.frame != frame:
@@ -56,16 +59,6 @@ def same_frame(*ms: "MassFunction") -> Frame:
                 "combine them on a common frame (see ebf.vacuous_extension for product frames)"
             )
     return frame
-
-
-def _is_exact_number(x: Any) -> bool:
-    return isinstance(x, (int, Fraction, np.integer)) and not isinstance(x, (bool, np.bool_))
-
-
-def _coerce(values: list, exact: bool) -> np.ndarray:
-    if exact:
-        return np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in values] or [], dtype=object)
-    return np.array([float(v) for v in values], dtype=np.float64)
 
 
 def _check_values(values: np.ndarray, exact: bool, where: str = "") -> None:
@@ -84,7 +77,24 @@ def _sum(values: np.ndarray, exact: bool):
         for v in values:  # Fractions: exact accumulation
             total += v
         return total
+    if values.size and float(np.max(values)) > _SCALE_ABOVE:  # the sum may overflow: inf, never OverflowError
+        e = math.frexp(float(np.max(values)))[1]
+        return math.ldexp(_sum(np.ldexp(values, -e), False), e) if e < 1024 else math.inf
     return float(math.fsum(values.tolist())) if values.size < 4096 else float(np.sum(values))
+
+
+#: float masses above this are divided by a power of two before being summed (no overflow of the sum)
+_SCALE_ABOVE = 2.0 ** 1000
+
+
+def _rescaled(values: np.ndarray) -> np.ndarray:
+    """Float values times a power of two (exact) so that the largest is in [0.5, 1), if it is huge or tiny."""
+    if values.dtype == object or not values.size:
+        return values
+    top = float(np.max(values))
+    if 0 < top and not 2.0 ** -1000 < top < _SCALE_ABOVE:
+        return np.ldexp(values, -math.frexp(top)[1])
+    return values
 
 
 def aggregate(masks: np.ndarray, values: np.ndarray, n: int, exact: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -164,9 +174,7 @@ class MassFunction(Mapping):
                 raise MassError(f"mass of {frame.format(mask)} is {val!r}; masses must be real numbers")
             keys.append(mask)
             vals.append(val)
-        exact = bool(vals) and all(_is_exact_number(v) for v in vals)
-        values = _coerce(vals, exact)
-        _check_values(values, exact)
+        values, exact = as_masses(vals, "masses") if vals else (np.zeros(0), False)
         masks = np.array(keys, dtype=mask_dtype(frame.n))
         self._set(frame, masks, values, exact, normalize=normalize, check_sum=True)
 
@@ -185,14 +193,16 @@ class MassFunction(Mapping):
             # Masks are sorted and unique here, so ∅ (mask 0) can only be the first entry: slicing
             # it off avoids two boolean gathers of 2^n entries for dense results.
             start = 1 if masks.size and masks[0] == 0 else 0
+            # huge (1e308) or tiny masses: scale by a power of two first, so the sum cannot overflow
+            rest = _rescaled(values[start:])
             # sum the non-empty masses directly: 1 − m(∅) would cancel catastrophically under high conflict
-            nonempty_total = _sum(values[start:], exact)
+            nonempty_total = _sum(rest, exact)
             if nonempty_total <= 0:
                 raise TotalConflictError(
-                    "cannot normalize: all mass is on the empty set (or there is none); "
-                    "the evidence is flatly contradictory — keep it unnormalized"
+                    "cannot normalize: all mass is on the empty set (or there is none); keep the mass function "
+                    "unnormalized (if it came from a combination, the evidence is flatly contradictory)"
                 )
-            masks, values = masks[start:], values[start:] / nonempty_total
+            masks, values = masks[start:], rest / nonempty_total
         elif check_sum:
             total = _sum(values, exact)
             if (exact and total != 1) or (not exact and abs(total - 1.0) > SUM_TOL):
@@ -245,35 +255,69 @@ class MassFunction(Mapping):
         return cls._from_arrays(frame, masks, values, exact, normalize=normalize, check_sum=check_sum, unique=True)
 
     @classmethod
-    def from_arrays(cls, frame: Frame | str | Iterable, masks, masses, *, normalize: bool = False) -> "MassFunction":
+    def from_arrays(cls, frame: Frame | str | Iterable, masks: Any, masses: Any, *,
+                    normalize: bool = False) -> "MassFunction":
         """Build from parallel arrays of masks and masses (duplicates are summed), validated.
 
-        The fast path for many focal sets: no Python loop over them for float masses.
+        The fast path for many focal sets: no Python loop over them for float masses. Masses are
+        checked as in the constructor (:func:`ebf.validation.as_masses`): real numbers only — no
+        booleans, strings or complex numbers —, finite and non-negative; an integer dtype or
+        ints/Fractions in an object array give an exact mass function.
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        masks : array_like of int
+            Bitmasks of the focal sets, 0 <= mask < 2^n (1-d).
+        masses : array_like
+            Their masses, parallel to ``masks``.
+        normalize : bool
+            Divide by the total and drop m(∅) (Eq. 2.4) instead of requiring a sum of 1.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        SubsetError
+            Masks that are not integers or lie outside [0, 2^n).
+        MassError
+            Arrays of different shapes, invalid masses, or masses not summing to 1.
+        TotalConflictError
+            ``normalize=True`` with all mass on ∅.
+
+        Examples
+        --------
+        >>> m = MassFunction.from_arrays("abc", [1, 3, 1], [0.25, 0.5, 0.25])
+        >>> m["a"], m["ab"]
+        (0.5, 0.5)
         """
         frame = as_frame(frame)
         masks = np.asarray(masks)
         if masks.dtype == object:
-            masks = np.array([frame.mask(int(x)) for x in masks], dtype=mask_dtype(frame.n))
-        elif masks.size:
+            for x in masks.ravel():
+                if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)):
+                    raise SubsetError(f"masks must be integers (bitmasks), got {x!r}")
+            masks = np.array([frame.mask(int(x)) for x in masks.ravel()], dtype=mask_dtype(frame.n)).reshape(masks.shape)
+        elif masks.size or masks.dtype.kind not in "iuf":
             if not np.issubdtype(masks.dtype, np.integer):
-                raise SubsetError(f"masks must be integers, got dtype {masks.dtype}")
+                raise SubsetError(f"masks must be integers (bitmasks), got dtype {masks.dtype}")
             if masks.min() < 0 or (frame.n < 63 and masks.max() > frame.full):
                 raise SubsetError(f"masks must lie in [0, 2**{frame.n}); got values from {masks.min()} to {masks.max()}")
-        masses = np.asarray(masses)
-        if masks.shape != masses.shape or masks.ndim != 1:
-            raise MassError(f"masks and masses must be 1-d arrays of equal length, got shapes {masks.shape} and {masses.shape}")
-        # ints and Fractions are exact, as in __init__
-        exact = (masses.dtype == object and all(_is_exact_number(v) for v in masses)) or (
-            masses.size > 0 and np.issubdtype(masses.dtype, np.integer))
-        values = _coerce(list(masses), True) if exact else masses.astype(np.float64)
-        _check_values(values, exact)
+        values, exact = as_masses(masses, "masses")
+        if masks.shape != values.shape or masks.ndim != 1:
+            raise MassError(f"masks and masses must be 1-d arrays of equal length, got shapes {masks.shape} and {values.shape}")
+        if not values.size:
+            exact = False
         self = object.__new__(cls)
         self._set(frame, masks.astype(mask_dtype(frame.n)), values, exact, normalize=normalize, check_sum=True)
         return self
 
     @classmethod
-    def from_dense(cls, frame: Frame | str | Iterable, vector, representation: str = "m", *, normalize: bool = False,
-                   atol: float | None = None) -> "MassFunction":
+    def from_dense(cls, frame: Frame | str | Iterable, vector: Any, representation: str = "m", *,
+                   normalize: bool = False, atol: float | None = None) -> "MassFunction":
         """Build a mass function from a dense vector of length 2^n indexed by mask.
 
         ``representation`` names what the vector holds: ``"m"``, ``"b"`` (Eq. 2.10, inverted by
@@ -281,27 +325,62 @@ class MassFunction(Mapping):
         (2.12–2.14; b(Ā) = 1 − pl(A)), ``"q"`` (2.17, inverted by 2.18) or ``"w"``
         (conjunctive weights, Eq. 2.45–2.46; the entry of Θ is ignored).
 
-        ``atol``: after the transform back to m, float masses with |m| <= ``atol`` are treated as
-        rounding noise of the transform and dropped; clearly negative ones raise. The default is
-        0 for ``"m"`` (the vector is taken as given: a tiny mass is a mass) and ``ZERO_TOL`` = 1e-12
-        for the other representations.
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ of n elements.
+        vector : array_like
+            2^n real numbers (booleans, strings and complex numbers are refused). A numeric array is
+            read as floats; an object array of ints/Fractions gives an exact mass function.
+        representation : {"m", "b", "bel", "pl", "q", "w"}
+            What ``vector`` holds.
+        normalize : bool
+            Normalize the resulting masses (Eq. 2.4) instead of requiring a sum of 1.
+        atol : float, optional
+            After the transform back to m, float masses with |m| <= ``atol`` are treated as
+            rounding noise of the transform and dropped; clearly negative ones raise. The default
+            is 0 for ``"m"`` (the vector is taken as given: a tiny mass is a mass) and
+            ``ZERO_TOL`` = 1e-12 for the other representations.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        OptionError
+            An unknown ``representation``.
+        MassError
+            A vector of the wrong length, non-real/NaN/inf entries, or values that are not those of
+            a mass function (negative masses, a sum other than 1).
+        FrameTooLargeError
+            If the frame is too large for a dense vector.
+
+        Examples
+        --------
+        >>> MassFunction.from_dense("ab", [0, 0.5, 0, 0.5])["a"]
+        0.5
         """
+        check_option(representation, REPRESENTATIONS, "representation")
         if atol is None:
             atol = 0.0 if representation == "m" else ZERO_TOL
-        frame = as_frame(frame)
-        vec = np.asarray(vector)
-        exact = vec.dtype == object
-        if exact:
-            vec = np.array([Fraction(v) for v in vec], dtype=object)
         else:
-            vec = vec.astype(np.float64)
+            atol = check_real(atol, "atol", low=0.0, error=MassError)
+        frame = as_frame(frame)
+        raw = np.asarray(vector) if not isinstance(vector, np.ndarray) else vector
+        if raw.dtype.kind in "iu":  # a numeric vector is read as floats (exact needs an object array)
+            raw = raw.astype(np.float64)
+        vec, exact = as_masses(raw, f"the {representation} vector", nonnegative=False)
         if vec.shape != (1 << frame.n,):
             raise MassError(f"a dense vector on a frame of {frame.n} elements has length 2^{frame.n} = {1 << frame.n}, got shape {vec.shape}")
         T.check_dense_size(frame.n, exact)
-        if not exact and not np.all(np.isfinite(vec)):
-            raise MassError(f"the {representation} vector contains NaN or inf; every entry must be finite")
-        # vec is a private copy (astype / np.array above always copy), so it may be transformed in place
+        if vec is raw:
+            vec = vec.copy()
+        # vec is a private copy, so it may be transformed in place
         m = _dense_to_m(vec, frame.n, representation, exact)
+        if not exact and not np.all(np.isfinite(m)):
+            raise AccuracyError(f"converting the {representation} vector to masses overflowed the float range; "
+                                "give it as exact Fractions (an object array)")
         return cls._from_dense_m(frame, m, exact, normalize=normalize, check_sum=not normalize, atol=atol,
                                  representation=representation)
 
@@ -328,8 +407,9 @@ class MassFunction(Mapping):
         mask = frame.mask(subset)
         if mask == frame.full:
             raise SubsetError("a simple mass function's focal set must be a strict subset of Θ")
-        if not 0 <= w <= 1:
-            raise MassError(f"the weight of a simple mass function must lie in [0, 1], got {w}")
+        if isinstance(w, (bool, np.bool_)) or not isinstance(w, (Real, np.number)) or isinstance(w, complex) \
+                or not (math.isfinite(w) and 0 <= w <= 1):
+            raise MassError(f"the weight of a simple mass function must be a real number in [0, 1], got {w!r}")
         return cls(frame, {mask: 1 - w, frame.full: w})
 
     @classmethod
@@ -342,7 +422,11 @@ class MassFunction(Mapping):
         if isinstance(probabilities, Mapping):
             masses = {1 << frame.index(lab): p for lab, p in probabilities.items()}
         else:
-            ps = list(probabilities)
+            try:
+                ps = list(probabilities)
+            except TypeError:
+                raise MassError(f"probabilities must be a mapping label -> p or a sequence in frame order, "
+                                f"got {type(probabilities).__name__}") from None
             if len(ps) != frame.n:
                 raise MassError(f"expected {frame.n} probabilities in frame order, got {len(ps)}")
             masses = {1 << i: p for i, p in enumerate(ps)}
@@ -371,12 +455,14 @@ class MassFunction(Mapping):
             for lab, p in possibility.items():
                 pi[frame.index(lab)] = p
         else:
-            pi = list(possibility)
+            try:
+                pi = list(possibility)
+            except TypeError:
+                raise MassError(f"possibility must be a mapping label -> π(x) or a sequence in frame order, "
+                                f"got {type(possibility).__name__}") from None
             if len(pi) != frame.n:
                 raise MassError(f"expected {frame.n} possibility degrees in frame order, got {len(pi)}")
-        exact = all(_is_exact_number(p) for p in pi)
-        arr = _coerce(pi, exact)
-        _check_values(arr, exact, " (possibility degree)")
+        arr, exact = as_masses(pi, "possibility degrees")
         if np.any(arr > 1):
             raise MassError("possibility degrees must lie in [0, 1]")
         levels = sorted(set(arr.tolist()), reverse=True)
@@ -689,8 +775,7 @@ def _bits_intersect(masks: np.ndarray, mask: int) -> np.ndarray:
 # -- dense representation conversions --------------------------------------------------
 
 def _check_representation(name: str) -> None:
-    if name not in REPRESENTATIONS:
-        raise MassError(f"unknown representation {name!r}; choose one of {', '.join(REPRESENTATIONS)}")
+    check_option(name, REPRESENTATIONS, "representation")
 
 
 def _m_to_dense(m: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:
@@ -718,19 +803,42 @@ def dense_weights(q: np.ndarray) -> np.ndarray:
             "conjunctive weights need a non-dogmatic mass function (m(Θ) = q(Θ) > 0); "
             "discount it first, e.g. ebf.discount(m, 0.01)"
         )
-    w = 1 / T.superset_mobius_mul(q)
+    if q.dtype == object:
+        w = 1 / T.superset_mobius_mul(q)
+    else:
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            w = 1 / T.transform_inplace(q.astype(np.float64, copy=True), superset=True, op="/")
+        _check_weights_range(w[:-1], "the conjunctive weights w(A) = Π q(B)^±1 (Eq. 2.46)")
     w[-1] = Fraction(1) if q.dtype == object else 1.0
     return w
+
+
+def _check_weights_range(w: np.ndarray, what: str) -> None:
+    """Float products of commonalities/weights that left the float range: AccuracyError, not NaN or inf."""
+    if not np.all(np.isfinite(w)) or np.any(w == 0):
+        raise AccuracyError(
+            f"{what} leave the float range (overflow or underflow; m(Θ) is probably tiny); "
+            "use exact masses (m.to_exact()), for which the weights are exact Fractions"
+        )
 
 
 def weights_to_commonalities(w: np.ndarray) -> np.ndarray:
     """Inverse of :func:`dense_weights`: q(B) = Π_{A ⊂ Θ} w(A) / Π_{A ⊇ B, A ≠ Θ} w(A) (Eq. 2.45)."""
     w = w.copy()
     w[-1] = Fraction(1) if w.dtype == object else 1.0
-    if np.any(w == 0) if w.dtype != object else any(x == 0 for x in w):
+    if w.dtype == object:
+        if any(x <= 0 for x in w):
+            raise MassError("conjunctive weights must be positive (Eq. 2.46 has w(A) ∈ (0, ∞))")
+        z = T.superset_zeta_mul(w)
+        return z[0] / z
+    if np.any(w <= 0):
         raise MassError("conjunctive weights must be positive (Eq. 2.46 has w(A) ∈ (0, ∞))")
-    z = T.superset_zeta_mul(w)
-    return z[0] / z
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        z = T.transform_inplace(w, superset=True, op="*")
+        _check_weights_range(z, "the products of conjunctive weights (Eq. 2.45)")
+        q = z[0] / z
+    _check_weights_range(q, "the commonalities q(B) = Π w(A) (Eq. 2.45)")
+    return q
 
 
 def _dense_to_m(v: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:

@@ -17,13 +17,16 @@ respectively to the union of the focal sets involved).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from fractions import Fraction
+from functools import reduce
 
 import numpy as np
 
-from .errors import AccuracyError, MassError, TotalConflictError
+from .errors import AccuracyError, MassError, ParameterError, TotalConflictError
 from .frame import mask_dtype, popcount
 from .mass import MassFunction, aggregate, same_frame, weights_to_commonalities
+from .validation import check_option, check_real
 from . import transforms as T
 
 __all__ = [
@@ -40,7 +43,7 @@ __all__ = [
 def _common(ms: tuple[MassFunction, ...]) -> tuple[tuple[MassFunction, ...], bool]:
     """Check the frames; convert everything to float unless every input is exact."""
     if len(ms) < 2:
-        raise TypeError("a combination rule needs at least two mass functions")
+        raise MassError("a combination rule needs at least two mass functions")
     same_frame(*ms)
     exact = all(m.exact for m in ms)
     return (ms if exact else tuple(m.to_float() for m in ms)), exact
@@ -67,8 +70,86 @@ def _fold_pairwise(ms: tuple[MassFunction, ...], op) -> tuple[np.ndarray, np.nda
     return masks, vals
 
 
-#: below this 1 − K, dense (float) Dempster falls back to the pairwise form (see ``dempster``)
+def _flatly_contradictory(ms: tuple[MassFunction, ...]) -> bool:
+    """K = 1 exactly: no element lies in a non-empty focal set of every input.
+
+    Some tuple of focal sets B_1, ..., B_k has a non-empty intersection iff some x lies in a focal
+    set of each m_i, i.e. iff ∩_i (∪ F_i) ≠ ∅. Decided on the masks alone, free of rounding.
+    """
+    common = ms[0].frame.full
+    for m in ms:
+        masks = m.masks
+        union = reduce(lambda a, b: a | int(b), masks.tolist(), 0) if masks.dtype == object else \
+            (int(np.bitwise_or.reduce(masks)) if masks.size else 0)
+        common &= union
+    return common == 0
+
+
+def _float_underflows(ms: tuple[MassFunction, ...]) -> bool:
+    """Whether a float product of masses along the fold can leave the normal float range (< 2^-1022)."""
+    low = 0.0
+    for m in ms:
+        if m.exact or not len(m):
+            continue
+        low += math.log2(float(m.masses.min()))
+    return low < -1000
+
+
+def _wide_nonempty_fold(ms: tuple[MassFunction, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The non-empty part of the conjunctive fold (Eq. 2.39) of float inputs, without underflow.
+
+    Every product is held as a mantissa in [0.5, 1) and an unbounded integer exponent, so products
+    of masses far below the float range (1e-300 · 1e-300) stay exact up to one rounding each; equal
+    intersections are summed after aligning them to the largest exponent of their group, where a
+    term 2^-1074 below the group's largest is genuinely negligible. Empty intersections are dropped
+    as they appear (∅ ∩ C = ∅: they never return). Returns the sorted non-empty masks, mantissas
+    and exponents; no masks at all means flat contradiction.
+    """
+    n = ms[0].frame.n
+
+    def split(m):
+        masks, vals = m.masks, m.masses.astype(np.float64)
+        if masks.size and masks[0] == 0:
+            masks, vals = masks[1:], vals[1:]
+        mant, ex = np.frexp(vals)
+        return masks, mant, ex.astype(np.int64)
+
+    masks, mant, ex = split(ms[0])
+    for m in ms[1:]:
+        om, omant, oex = split(m)
+        if masks.dtype == object or om.dtype == object:
+            pm = np.array([int(x) & int(y) for x in masks for y in om], dtype=object)
+        else:
+            pm = np.bitwise_and.outer(masks, om).ravel()
+        pmant = np.multiply.outer(mant, omant).ravel()
+        pex = np.add.outer(ex, oex).ravel()
+        keep = pm != 0
+        pm, pmant, pex = pm[keep], pmant[keep], pex[keep]
+        if not pm.size:
+            return pm.astype(mask_dtype(n)), pmant, pex
+        order = np.argsort(pm, kind="stable")
+        pm, pmant, pex = pm[order], pmant[order], pex[order]
+        starts = np.flatnonzero(np.concatenate(([True], pm[1:] != pm[:-1])))
+        top = np.maximum.reduceat(pex, starts)
+        group = np.repeat(np.arange(starts.size), np.diff(np.append(starts, pm.size)))
+        shift = np.maximum(pex - top[group], -2000).astype(np.int32)
+        sums = np.add.reduceat(np.ldexp(pmant, shift), starts)
+        mant, e = np.frexp(sums)
+        masks, ex = pm[starts], top + e.astype(np.int64)
+    return masks, mant, ex
+
+
+def _wide_total(mant: np.ndarray, ex: np.ndarray) -> tuple[np.ndarray, float, int]:
+    """Values 2^-top · mant·2^ex (largest in [0.5, 1)), their sum, and ``top``."""
+    top = int(ex.max())
+    scaled = np.ldexp(mant, np.maximum(ex - top, -2000).astype(np.int32))
+    return scaled, math.fsum(scaled.tolist()), top
+
+
+#: below this 1 − K, dense (float) Dempster and conjunctive fall back to the pairwise form (see ``dempster``)
 DENSE_CONFLICT_LIMIT = 1e-3
+#: per-entry rounding noise of a dense float transform, relative to 2^n (a crude bound, n·2^n·u)
+T_NOISE = 64 * 2.0 ** -52
 #: the largest pairwise fallback (pairs of focal sets, ~40 bytes each in temporaries)
 MAX_FALLBACK_PAIRS = 20_000_000
 
@@ -117,8 +198,19 @@ def _from_dense(ms, vector, exact, normalize=False) -> MassFunction:
         # re-coerce every entry to Fraction, as from_dense does (cheap next to the exact transforms)
         vector = np.array([Fraction(v) for v in vector], dtype=object)
     elif not np.isfinite(vector).all():
-        raise MassError("the m vector contains NaN or inf; every entry must be finite")
-    return MassFunction._from_dense_m(ms[0].frame, vector, exact, normalize=normalize, check_sum=not normalize)
+        # the inputs were checked, so a non-finite entry here is an overflow of the float computation
+        raise AccuracyError("the dense float computation overflowed (a NaN or inf appeared in the result's "
+                            "mass vector); combine exact inputs instead (m.to_exact())")
+    try:
+        return MassFunction._from_dense_m(ms[0].frame, vector, exact, normalize=normalize, check_sum=not normalize)
+    except TotalConflictError:
+        raise
+    except MassError as err:
+        if exact:
+            raise
+        # valid inputs, an invalid float result (a negative mass, a wrong sum): rounding, not the caller
+        raise AccuracyError(f"float rounding made the combined masses invalid ({err}); combine exact inputs "
+                            "instead (m.to_exact())") from None
 
 
 def _superset_mobius(q: np.ndarray) -> np.ndarray:
@@ -145,7 +237,22 @@ def conjunctive_by_commonalities(m1: MassFunction, m2: MassFunction, *more: Mass
     """
     ms, exact = _common((m1, m2) + more)
     q = _dense_product(ms, "q")
-    return _from_dense(ms, _superset_mobius(q), exact)
+    m = _superset_mobius(q)
+    kept = 0.0 if exact else float(m[1:].sum())
+    result = _from_dense(ms, m, exact)
+    if not exact and (kept <= T_NOISE * (1 << ms[0].frame.n) or not np.any(result.masks != 0)) and not _flatly_contradictory(ms):
+        # the non-empty masses are at the level of the transform's rounding noise (or were all dropped
+        # as such): the result would claim a flat contradiction the inputs do not have
+        raise _dense_accuracy_error(kept, "the conjunctive rule")
+    return result
+
+
+def _dense_accuracy_error(kept: float, what: str) -> AccuracyError:
+    return AccuracyError(
+        f"the conflict is so high (1 − K ≈ {kept:.3g}) that the dense commonality form of {what} loses the "
+        "non-empty masses to rounding (they are not flatly contradictory); use the pairwise form "
+        "(ebf.conjunctive_by_masses / ebf.dempster_by_masses) or exact inputs (m.to_exact())"
+    )
 
 
 def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
@@ -163,10 +270,19 @@ def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> Mass
     (0.9999, 0.0001)
     """
     ms = (m1, m2) + more
-    _common(ms)
-    if _dense_is_cheaper(ms):
-        return conjunctive_by_commonalities(*ms)
-    return conjunctive_by_masses(*ms)
+    ms, exact = _common(ms)
+    if not _dense_is_cheaper(ms):
+        return conjunctive_by_masses(*ms)
+    m = _superset_mobius(_dense_product(ms, "q"))
+    if not exact:
+        # as in dempster(): near-total conflict sinks the non-empty masses into the transform's
+        # rounding noise, and normalizing the result would then be wrong or claim flat contradiction
+        kept = float(m[1:].sum())
+        if kept < DENSE_CONFLICT_LIMIT and not _flatly_contradictory(ms):
+            if _pair_cost(ms) <= MAX_FALLBACK_PAIRS:
+                return conjunctive_by_masses(*ms)
+            raise _dense_accuracy_error(kept, "the conjunctive rule")
+    return _from_dense(ms, m, exact)
 
 
 # -- Dempster's rule (2.30–2.32, 2.36–2.38) -----------------------------------------------------
@@ -191,7 +307,15 @@ def dempster_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) 
     m(A) = η Σ_{B ∩ C = A} m1(B) m2(C) for A ≠ ∅, m(∅) = 0, with
     η⁻¹ = 1 − Σ_{B ∩ C = ∅} m1(B) m2(C).
     """
-    return _normalized(conjunctive_by_masses(m1, m2, *more))
+    ms, exact = _common((m1, m2) + more)
+    if exact or not _float_underflows(ms):
+        return _normalized(conjunctive_by_masses(*ms))
+    # products of float masses may underflow (below 1e-308): carry an unbounded exponent instead
+    masks, mant, ex = _wide_nonempty_fold(ms)
+    if not masks.size:
+        raise _total_conflict()
+    scaled, total, _ = _wide_total(mant, ex)
+    return _result(ms, masks, scaled / total, False)
 
 
 def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
@@ -204,8 +328,10 @@ def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFun
     sign = np.where(popcount(np.arange(q.size)) % 2 == 1, 1, -1)
     sign[0] = 0
     inv_eta = (q * sign.astype(object if exact else float)).sum()
-    if inv_eta == 0 or (not exact and inv_eta <= 1e-15):
-        raise _total_conflict()
+    if inv_eta == 0 or (not exact and inv_eta <= T_NOISE * q.size):
+        if exact or _flatly_contradictory(ms):
+            raise _total_conflict()
+        raise _dense_accuracy_error(float(inv_eta), "Dempster's rule")
     q = q / inv_eta
     q[0] = Fraction(1) if exact else 1.0
     return _from_dense(ms, _superset_mobius(q), exact)
@@ -235,7 +361,7 @@ def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
     ms = (m1, m2) + more
     _common(ms)
     if not _dense_is_cheaper(ms):
-        return _normalized(conjunctive_by_masses(*ms))
+        return dempster_by_masses(*ms)
     # Dense: the conjunctive combination in commonality form (Eq. 2.40), normalized while still a
     # vector. This yields exactly conjunctive(...).normalize() — the same masses dropped as
     # rounding noise, the same sum of the non-empty masses as divisor — without building the
@@ -249,8 +375,10 @@ def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
         # is the accurate one: use it if affordable, otherwise refuse rather than answer wrongly.
         kept = float(m[1:].sum())
         if kept < DENSE_CONFLICT_LIMIT:
+            if _flatly_contradictory(ms):
+                raise _total_conflict()
             if _pair_cost(ms) <= MAX_FALLBACK_PAIRS:
-                return _normalized(conjunctive_by_masses(*ms))
+                return dempster_by_masses(*ms)
             raise AccuracyError(
                 f"the conflict is so high (1 − K = {kept:.3g}) that the dense commonality form of Dempster's "
                 "rule would lose the small masses to rounding, and the pairwise form is too large; "
@@ -274,19 +402,70 @@ def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: floa
 
     0 without empty intersections, ``inf`` for flatly contradictory inputs; additive,
     Con(m1..m_{n+1}) = Con(m1..mn) + Con(m1⊕…⊕mn, m_{n+1}) (Eq. 2.34).
+
+    Under high conflict 1 − K is not computed as one minus K (that cancels): it is the total
+    mass of the non-empty intersections, summed in the pairwise form with an unbounded exponent
+    for float inputs (accurate to a few ulp for 1 − K down to 1e-300 and beyond), or exactly for
+    Fraction inputs.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame.
+    base : float, optional
+        Base of the logarithm (> 0 and ≠ 1); natural logarithm if omitted.
+
+    Returns
+    -------
+    float
+        Con ≥ 0, ``math.inf`` for K = 1.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    ParameterError
+        If ``base`` is not a finite number > 0 other than 1.
+    AccuracyError
+        If the conflict is so high that only the dense form is affordable and it cannot resolve 1 − K.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("ab")
+    >>> round(conflict(MassFunction(F, {"a": 0.5, "ab": 0.5}), MassFunction(F, {"b": 0.5, "ab": 0.5})), 6)
+    0.287682
     """
-    joint = conjunctive(m1, m2, *more)
-    k = joint[0]
-    # flat contradiction: no non-empty focal set survives (for floats, K itself may round to 1 − 1e-16)
-    if k >= 1 or not np.any(joint.masks != 0):
+    if base is not None:
+        base = check_real(base, "base", low=0.0, low_open=True)
+        if base == 1:
+            raise ParameterError("the logarithm's base must not be 1 (log 1 = 0); use e.g. base=2 for bits")
+    ms, exact = _common((m1, m2) + more)
+    if _flatly_contradictory(ms):
         return math.inf
-    if k < 0.5:  # log1p keeps small conflicts accurate (log(1 − K) would round 1 − K first)
-        value = -math.log1p(-float(k))
-    elif isinstance(k, float):
-        value = -math.log(1 - k)
-    else:  # log of numerator and denominator: exact 1 − K may be far below the float range
-        rest = Fraction(1) - k
-        value = math.log(rest.denominator) - math.log(rest.numerator)
+    if exact:
+        k = conjunctive(*ms)[0]
+        if k < 0.5:  # log1p keeps small conflicts accurate (log(1 − K) would round 1 − K first)
+            value = -math.log1p(-float(k))
+        else:  # log of numerator and denominator: exact 1 − K may be far below the float range
+            rest = Fraction(1) - k
+            value = math.log(rest.denominator) - math.log(rest.numerator)
+    elif _pair_cost(ms) <= MAX_FALLBACK_PAIRS:
+        masks, mant, ex = _wide_nonempty_fold(ms)
+        _, total, top = _wide_total(mant, ex)
+        log_rest = math.log(total) + top * math.log(2)  # log(1 − K)
+        if log_rest > math.log(0.5):  # small K: −log1p(−K) with K itself keeps its relative accuracy
+            value = -math.log1p(-float(conjunctive(*ms)[0]))
+        else:
+            value = -log_rest
+    else:
+        joint = conjunctive(*ms)  # dense; raises AccuracyError if 1 − K sinks into its rounding noise
+        k = float(joint[0])
+        if k < 0.5:
+            value = -math.log1p(-k)
+        else:
+            nonempty = joint.masses[1:] if len(joint) and int(joint.masks[0]) == 0 else joint.masses
+            value = -math.log(math.fsum(nonempty.tolist()))
     value = value + 0.0  # -0.0 -> 0.0
     return value / math.log(base) if base is not None else value
 
@@ -386,7 +565,7 @@ def cautious_by_weights(m1: MassFunction, m2: MassFunction, *more: MassFunction)
     w = ws[0]
     for other in ws[1:]:
         w = np.minimum(w, other) if not exact else np.array([min(a, b) for a, b in zip(w, other)], dtype=object)
-    q = weights_to_commonalities(w)
+    q = weights_to_commonalities(w)  # AccuracyError if the float products overflow
     return _from_dense(ms, _superset_mobius(q), exact)
 
 
@@ -434,14 +613,47 @@ _RULES = {
 }
 
 
-def combine(masses, rule: str = "dempster") -> MassFunction:
-    """Combine a sequence of mass functions with the named rule of Sect. 2.2 (n-ary; see the module docstring)."""
-    ms = tuple(masses)
+def combine(masses: Iterable[MassFunction], rule: str = "dempster") -> MassFunction:
+    """Combine a sequence of mass functions with the named rule of Sect. 2.2 (n-ary; see the module docstring).
+
+    Parameters
+    ----------
+    masses : iterable of MassFunction
+        One or more mass functions on the same frame (a single one is returned as it is).
+    rule : {"conjunctive", "dempster", "disjunctive", "yager", "dubois_prade", "cautious"}
+        The rule: :func:`conjunctive` (Eq. 2.39), :func:`dempster` (2.30), :func:`disjunctive` (2.41),
+        :func:`yager` (2.43), :func:`dubois_prade` (2.44) or :func:`cautious` (2.47).
+
+    Returns
+    -------
+    MassFunction
+        The combination.
+
+    Raises
+    ------
+    OptionError
+        For an unknown ``rule``.
+    MassError
+        If ``masses`` is empty or holds something other than mass functions.
+    TotalConflictError, DogmaticError, FrameMismatchError, AccuracyError
+        As raised by the rule itself.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("ab")
+    >>> m = MassFunction(F, {"a": 0.5, "ab": 0.5})
+    >>> combine([m, m], "conjunctive")["a"]
+    0.75
+    """
+    check_option(rule, tuple(_RULES), "rule")
     try:
-        fn = _RULES[rule]
-    except KeyError:
-        from .errors import EBFError
-        raise EBFError(f"unknown rule {rule!r}; choose one of {', '.join(_RULES)}") from None
+        ms = tuple(masses)
+    except TypeError:
+        raise MassError(f"combine() needs an iterable of mass functions, got {type(masses).__name__}") from None
+    if not ms:
+        raise MassError("combine() needs at least one mass function, got none")
+    same_frame(*ms)
     if len(ms) == 1:
         return ms[0]
-    return fn(*ms)
+    return _RULES[rule](*ms)

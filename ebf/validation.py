@@ -15,7 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import EBFError, LikelihoodError, MassError, OptionError, RandomStateError, ShapeError, SubsetError
+from fractions import Fraction
+
+from .errors import EBFError, LikelihoodError, MassError, OptionError, ParameterError, RandomStateError, ShapeError, SubsetError
 
 __all__ = [
     "check_rng",
@@ -26,6 +28,7 @@ __all__ = [
     "as_probability_vector",
     "as_likelihoods",
     "check_index",
+    "as_masses",
 ]
 
 
@@ -89,7 +92,7 @@ def check_option(value: Any, options: Sequence[str], name: str) -> str:
     return value
 
 
-def check_count(n: Any, name: str, minimum: int = 0) -> int:
+def check_count(n: Any, name: str, minimum: int = 0, *, error: type[EBFError] = ParameterError) -> int:
     """Return ``n`` as an int if it is an integer ≥ ``minimum`` (a number of samples, steps, ...).
 
     Parameters
@@ -100,6 +103,9 @@ def check_count(n: Any, name: str, minimum: int = 0) -> int:
         The parameter's name, for the message.
     minimum : int
         The smallest accepted value.
+    error : subclass of EBFError
+        The class raised (default :class:`~ebf.errors.ParameterError`); pass a more specific one
+        where the count has a meaning of its own.
 
     Returns
     -------
@@ -107,18 +113,23 @@ def check_count(n: Any, name: str, minimum: int = 0) -> int:
 
     Raises
     ------
-    EBFError
-        If ``n`` is not an integer or is below ``minimum``.
+    ParameterError
+        (or ``error``) If ``n`` is not an integer or is below ``minimum``.
+
+    Examples
+    --------
+    >>> check_count(3, "K")
+    3
     """
     if isinstance(n, (bool, np.bool_)) or not isinstance(n, (numbers.Integral, np.integer)):
-        raise EBFError(f"{name} must be an integer >= {minimum}, got {n!r}")
+        raise error(f"{name} must be an integer >= {minimum}, got {n!r}")
     if n < minimum:
-        raise EBFError(f"{name} must be >= {minimum}, got {n}")
+        raise error(f"{name} must be >= {minimum}, got {n}")
     return int(n)
 
 
 def check_real(x: Any, name: str, *, low: float | None = None, high: float | None = None,
-               low_open: bool = False, high_open: bool = False) -> float:
+               low_open: bool = False, high_open: bool = False, error: type[EBFError] = ParameterError) -> float:
     """Return ``x`` as a float if it is a finite real number in the given range.
 
     Parameters
@@ -131,6 +142,8 @@ def check_real(x: Any, name: str, *, low: float | None = None, high: float | Non
         Bounds of the accepted range (inclusive unless ``low_open``/``high_open``).
     low_open, high_open : bool
         Whether the bounds themselves are excluded.
+    error : subclass of EBFError
+        The class raised (default :class:`~ebf.errors.ParameterError`).
 
     Returns
     -------
@@ -138,18 +151,26 @@ def check_real(x: Any, name: str, *, low: float | None = None, high: float | Non
 
     Raises
     ------
-    EBFError
-        If ``x`` is not a real number, is NaN/inf, or lies outside the range.
+    ParameterError
+        (or ``error``) If ``x`` is not a real number, is NaN/inf, or lies outside the range.
+
+    Examples
+    --------
+    >>> check_real(0.5, "alpha", low=0, high=1)
+    0.5
     """
     if isinstance(x, (bool, np.bool_)) or not isinstance(x, (numbers.Real, np.floating, np.integer)):
-        raise EBFError(f"{name} must be a real number, got {x!r}")
-    v = float(x)
+        raise error(f"{name} must be a real number, got {x!r}")
+    try:
+        v = float(x)
+    except OverflowError:  # a huge int or Fraction
+        raise error(f"{name} = {x} is too large for a float") from None
     if not math.isfinite(v):
-        raise EBFError(f"{name} must be finite, got {v}")
+        raise error(f"{name} must be finite, got {v}")
     if low is not None and (v < low or (low_open and v == low)):
-        raise EBFError(f"{name} must be {'>' if low_open else '>='} {low}, got {v}")
+        raise error(f"{name} must be {'>' if low_open else '>='} {low}, got {v}")
     if high is not None and (v > high or (high_open and v == high)):
-        raise EBFError(f"{name} must be {'<' if high_open else '<='} {high}, got {v}")
+        raise error(f"{name} must be {'<' if high_open else '<='} {high}, got {v}")
     return v
 
 
@@ -297,3 +318,92 @@ def check_index(i: Any, n: int, name: str) -> np.ndarray:
     if arr.size and (arr.min() < 0 or arr.max() >= n):
         raise SubsetError(f"{name} must lie in [0, {n}), got values from {arr.min()} to {arr.max()}")
     return arr
+
+
+def _is_exact_mass(x: Any) -> bool:
+    return isinstance(x, (int, Fraction, np.integer)) and not isinstance(x, (bool, np.bool_))
+
+
+def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) -> tuple[np.ndarray, bool]:
+    """Check masses (or another dense set function's values) and convert them, exactly where possible.
+
+    The one mass-value check behind :class:`~ebf.mass.MassFunction`, ``MassFunction.from_arrays`` and
+    ``MassFunction.from_dense``: every entry must be a real number (``int``, ``fractions.Fraction``,
+    ``float`` or a numpy integer/float); booleans, strings, complex numbers and ``None`` are refused
+    (numpy would silently read ``True`` as 1, ``"0.5"`` as 0.5, and drop an imaginary part).
+    If every entry is an ``int`` or a ``Fraction`` (or the array has an integer dtype), the result
+    holds exact Fractions; otherwise float64.
+
+    Parameters
+    ----------
+    values : array_like
+        The values, any shape.
+    name : str
+        What they are, for the message.
+    nonnegative : bool
+        Also refuse negative values (masses are >= 0, Eq. 2.1); False for representations such as
+        the conjunctive weights whose entries are checked later.
+
+    Returns
+    -------
+    values : numpy.ndarray
+        float64, or object holding ``Fraction``.
+    exact : bool
+        Whether the values are exact Fractions.
+
+    Raises
+    ------
+    MassError
+        A non-real entry, NaN/inf, a float too large to hold, or (with ``nonnegative``) a negative value.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> v, exact = as_masses([Fraction(1, 2), 1])
+    >>> v.tolist(), exact
+    ([Fraction(1, 2), Fraction(1, 1)], True)
+    """
+    if isinstance(values, np.ndarray) and values.dtype.kind in "iuf":
+        raw = values
+    else:
+        try:
+            raw = np.asarray(values, dtype=object) if not isinstance(values, np.ndarray) else values
+        except (TypeError, ValueError) as exc:
+            raise MassError(f"{name} must be an array of real numbers: {exc}") from None
+    kind = raw.dtype.kind
+    if kind == "b":
+        raise MassError(f"{name} must be real numbers, got booleans; write 1.0/0.0 (or Fractions) explicitly")
+    if kind not in "iufO":
+        raise MassError(f"{name} must be real numbers, got an array of dtype {raw.dtype} "
+                        "(strings and complex numbers are not masses)")
+    if kind == "O":
+        flat = raw.ravel().tolist()
+        for v in flat:
+            if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.integer, np.floating)):
+                raise MassError(f"{name} must be real numbers; {v!r} ({type(v).__name__}) is not one")
+        exact = all(_is_exact_mass(v) for v in flat)
+        if exact:
+            arr = np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in flat],
+                           dtype=object).reshape(raw.shape)
+        else:
+            try:
+                arr = np.array([float(v) for v in flat], dtype=np.float64).reshape(raw.shape)
+            except OverflowError:
+                raise MassError(f"{name}: a value is too large for a float; scale the masses down "
+                                "(or give them all as Fractions)") from None
+    elif kind in "iu":
+        exact = True
+        arr = np.array([Fraction(int(v)) for v in raw.ravel().tolist()], dtype=object).reshape(raw.shape)
+    else:
+        exact = False
+        arr = raw.astype(np.float64)
+    if not exact:
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            raise MassError(f"{name}: {float(arr[bad].ravel()[0])} is not a finite number (NaN or inf); "
+                            "masses must be finite and in [0, 1]")
+    if nonnegative and arr.size:
+        neg = arr < 0
+        if np.any(neg):
+            raise MassError(f"{name}: {arr[neg].ravel()[0]} is negative; masses must be >= 0")
+    return arr, exact

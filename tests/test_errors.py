@@ -54,8 +54,10 @@ def test_negative_and_non_finite_masses():
         MassFunction.from_dense(F, np.array([0, -0.5, 1.5, 0, 0, 0, 0, 0.0]))
     with pytest.raises(MassError, match="length 2\\^3 = 8"):
         MassFunction.from_dense(F, np.zeros(4))
-    with pytest.raises(MassError, match="unknown representation 'z'"):
+    with pytest.raises(ebf.OptionError, match="unknown representation='z'"):
         MassFunction.vacuous(F).to_dense("z")
+    with pytest.raises(ebf.OptionError, match="unknown representation='z'"):
+        MassFunction.from_dense(F, np.zeros(8), "z")
 
 
 # -- frames and subsets ---------------------------------------------------------------------------------

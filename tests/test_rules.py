@@ -310,10 +310,16 @@ def test_combine_dispatch():
     assert ebf.combine([m]) is m
     assert ebf.combine([m, m]) == ebf.dempster(m, m)
     assert ebf.combine([m, m], "yager") == ebf.yager(m, m)
-    with pytest.raises(ebf.EBFError, match="unknown rule 'bogus'"):
+    with pytest.raises(ebf.OptionError, match="unknown rule='bogus'; use one of 'conjunctive'"):
         ebf.combine([m, m], "bogus")
-    with pytest.raises(TypeError):
+    with pytest.raises(ebf.MassError, match="expected a MassFunction, got str"):
         ebf.conjunctive(m, "not a mass function")
+    with pytest.raises(ebf.MassError, match="at least one mass function"):
+        ebf.combine([])
+    with pytest.raises(ebf.MassError, match="iterable of mass functions"):
+        ebf.combine(3)
+    with pytest.raises(ebf.MassError, match="expected a MassFunction"):
+        ebf.combine([m, "x"], "yager")
 
 
 def test_weight_of_conflict_beyond_the_float_range():
