@@ -71,6 +71,11 @@ def _check_values(values: np.ndarray, exact: bool, where: str = "") -> None:
         raise MassError(f"mass {values[neg][0]}{where} is negative; masses must be >= 0")
 
 
+def _has_fraction(values: Any) -> bool:
+    """Whether a (nested) sequence holds a Fraction (then a dense vector given as a list is exact)."""
+    return any(isinstance(v, Fraction) for v in np.asarray(values, dtype=object).ravel().tolist())
+
+
 def _sum(values: np.ndarray, exact: bool):
     if exact:
         total = Fraction(0)
@@ -295,7 +300,11 @@ class MassFunction(Mapping):
         (0.5, 0.5)
         """
         frame = as_frame(frame)
-        masks = np.asarray(masks)
+        # a list is read element by element, so that [1, True] is not silently the int array [1, 1]
+        masks = np.asarray(masks) if isinstance(masks, np.ndarray) else np.asarray(masks, dtype=object)
+        if masks.dtype == object and masks.size and frame.n <= 63 and all(
+                type(x) is int and 0 <= x <= frame.full for x in masks.ravel().tolist()):
+            masks = masks.astype(np.int64)
         if masks.dtype == object:
             for x in masks.ravel():
                 if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)):
@@ -367,10 +376,12 @@ class MassFunction(Mapping):
         else:
             atol = check_real(atol, "atol", low=0.0, error=MassError)
         frame = as_frame(frame)
-        raw = np.asarray(vector) if not isinstance(vector, np.ndarray) else vector
-        if raw.dtype.kind in "iu":  # a numeric vector is read as floats (exact needs an object array)
+        raw = vector
+        if isinstance(raw, np.ndarray) and raw.dtype.kind in "iu":  # a numeric vector is read as floats
             raw = raw.astype(np.float64)
         vec, exact = as_masses(raw, f"the {representation} vector", nonnegative=False)
+        if exact and not isinstance(raw, np.ndarray) and not _has_fraction(raw):
+            vec, exact = vec.astype(np.float64), False  # a list of plain ints is read as floats, as before
         if vec.shape != (1 << frame.n,):
             raise MassError(f"a dense vector on a frame of {frame.n} elements has length 2^{frame.n} = {1 << frame.n}, got shape {vec.shape}")
         T.check_dense_size(frame.n, exact)

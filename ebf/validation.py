@@ -380,7 +380,8 @@ def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) ->
         flat = raw.ravel().tolist()
         for v in flat:
             if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.integer, np.floating)):
-                raise MassError(f"{name} must be real numbers; {v!r} ({type(v).__name__}) is not one")
+                hint = " (complex numbers are not masses)" if isinstance(v, (complex, np.complexfloating)) else ""
+                raise MassError(f"{name} must be real numbers; {v!r} ({type(v).__name__}) is not one{hint}")
         exact = all(_is_exact_mass(v) for v in flat)
         if exact:
             arr = np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in flat],

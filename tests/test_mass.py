@@ -1,10 +1,12 @@
 """Mass functions: construction, the mapping API and the classes of Sect. 2.1.5 (Eq. 2.2–2.5, 2.19–2.29)."""
 
 import math
-from fractions import Fraction as Fr
+from fractions import Fraction, Fraction as Fr
 from itertools import combinations
 
 import numpy as np
+
+import ebf
 import pytest
 from hypothesis import given, settings, strategies as st
 
@@ -246,3 +248,80 @@ def test_definitional_set_functions_eq_2_6_2_17(m):
             assert all(math.isclose(x, y, abs_tol=1e-12) for x, y in zip(got, (b, bel, pl, q)))
     assert m.pl(0) == 0 and m.bel(0) == 0  # (2.8), (2.15)
     assert m.q(0) == 1 if m.exact else math.isclose(m.q(0), 1, abs_tol=1e-12)  # q(∅) = Σ m = 1
+
+
+# -- issue 11: one mass-value check for every constructor -----------------------------------------------
+
+_BAD_MASSES = [
+    (["0.5", "0.5"], "real numbers"),
+    ([True, False], "bool"),
+    (np.array([True, False]), "bool"),
+    ([0.5 + 0j, 0.5], "complex"),
+    (np.array([0.5 + 1j, 0.5]), "complex"),
+    (np.array(["0.5", "0.5"]), "strings"),
+    ([None, 1.0], "not one"),
+    ([float("nan"), 1.0], "NaN or inf"),
+    ([-0.5, 1.5], "negative"),
+]
+
+
+@pytest.mark.parametrize("values,message", _BAD_MASSES)
+def test_from_arrays_rejects_what_the_constructor_rejects(values, message):
+    """Before: strings and bools were accepted as masses and complex ones lost their imaginary part."""
+    F = Frame("abc")
+    with pytest.raises(ebf.MassError, match=message):
+        MassFunction.from_arrays(F, [1, 2], values)
+    with pytest.raises(ebf.MassError):
+        MassFunction(F, dict(zip(["a", "b"], list(values))))
+
+
+@pytest.mark.parametrize("values,message", _BAD_MASSES[:-1])
+def test_from_dense_rejects_non_real_masses(values, message):
+    F = Frame("ab")
+    vec = np.concatenate([values, values]) if isinstance(values, np.ndarray) else list(values) * 2
+    with pytest.raises(ebf.MassError, match=message):
+        MassFunction.from_dense(F, vec)
+
+
+def test_from_arrays_masks_must_be_integers():
+    F = Frame("abc")
+    for masks in (["a", "b"], np.array([1.0, 2.0]), np.array([True, False]), [1, True]):
+        with pytest.raises(ebf.SubsetError, match="integers"):
+            MassFunction.from_arrays(F, masks, [0.5, 0.5])
+    with pytest.raises(ebf.SubsetError, match="lie in"):
+        MassFunction.from_arrays(F, [1, 8], [0.5, 0.5])
+
+
+def test_exactness_of_the_array_constructors():
+    F = Frame("ab")
+    assert MassFunction.from_arrays(F, [1, 2], [Fraction(1, 2), Fraction(1, 2)]).exact
+    assert MassFunction.from_arrays(F, [1, 2], np.array([1, 1]), normalize=True).exact
+    assert not MassFunction.from_arrays(F, [1, 2], [Fraction(1, 2), 0.5]).exact
+    dense = np.array([0, Fraction(1, 4), Fraction(3, 4), 0], dtype=object)
+    assert MassFunction.from_dense(F, dense) == MassFunction(F, {"a": Fraction(1, 4), "b": Fraction(3, 4)})
+    assert not MassFunction.from_dense(F, np.array([0, 1, 0, 0])).exact  # a numeric vector is read as floats
+
+
+@pytest.mark.parametrize("scale", [1e308, 1e300, 2e-323, 1e-310])
+def test_normalizing_huge_and_tiny_masses(scale):
+    """Before: OverflowError (intermediate overflow in fsum) for masses of 1e308."""
+    F = Frame("abc")
+    want = MassFunction(F, {"a": 0.5, "b": 0.25, "c": 0.25})
+    for m in (MassFunction(F, {"a": scale, "b": scale / 2, "c": scale / 2}, normalize=True),
+              MassFunction.from_arrays(F, [1, 2, 4], [scale, scale / 2, scale / 2], normalize=True)):
+        assert m.isclose(want, atol=1e-15 if scale > 1e-300 else 0.1)  # subnormal inputs carry few digits
+    with pytest.raises(ebf.MassError, match="sum to inf"):
+        MassFunction(F, {"a": 1e308, "b": 1e308})
+
+
+def test_simple_weight_and_sequences_are_checked():
+    F = Frame("ab")
+    for w in ("0.5", float("nan"), 1.5, -0.1, True, 1j):
+        with pytest.raises(ebf.MassError, match="weight"):
+            MassFunction.simple(F, "a", w)
+    with pytest.raises(ebf.MassError, match="sequence"):
+        MassFunction.bayesian(F, 3)
+    with pytest.raises(ebf.MassError, match="sequence"):
+        MassFunction.from_possibility(F, 3)
+    with pytest.raises(ebf.MassError, match="real numbers"):
+        MassFunction.from_possibility(F, ["1", 1])

@@ -380,3 +380,127 @@ def test_dempster_refuses_rather_than_losing_masses(monkeypatch):
         ebf.dempster(m1, m2)
     exact = ebf.dempster(m1.to_exact(), m2.to_exact())  # the exact route the message names
     assert exact.to_float().isclose(ebf.dempster_by_masses(m1, m2), atol=1e-12)
+
+
+# -- issue 11: accuracy at the extremes ----------------------------------------------------------------
+
+F12 = Frame("abcdefghijkl")
+#: three parts of a 12-element frame that meet pairwise but have no common element
+PARTS12 = (0x0FF, 0xFF0, 0xF0F)
+
+
+def _three_sources_near_total_conflict(eps: float, k: int = 60, seed: int = 0):
+    """Three sources, each with k focal sets inside its part and eps on Θ: 1 − K ≈ 2 eps, and enough
+    focal sets for the dense form to be the one the cost model picks."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for part in PARTS12:
+        subs = np.array([s for s in range(1, F12.full + 1) if s & ~part == 0])
+        idx = rng.choice(len(subs), size=k, replace=False)
+        w = rng.random(k)
+        w = w / w.sum() * (1 - eps)
+        out.append(MassFunction.from_arrays(F12, np.append(subs[idx], F12.full), np.append(w, eps), normalize=True))
+    return out
+
+
+def _exact_con(ms) -> float:
+    rest = 1 - ebf.conjunctive_by_masses(*[m.to_exact() for m in ms])[0]
+    return math.log(rest.denominator) - math.log(rest.numerator)
+
+
+@pytest.mark.parametrize("eps", [1e-3, 8.5e-12, 5e-13, 5e-17, 1e-300])
+def test_conflict_is_accurate_under_near_total_conflict(eps):
+    """Before: inf at 1 − K = 1.7e-11 (here eps = 8.5e-12), 2e-5 and 0.19 nats off at 1e-12 and 1e-16."""
+    ms = _three_sources_near_total_conflict(eps)
+    assert R._dense_is_cheaper(tuple(ms))
+    assert math.isclose(ebf.conflict(*ms), _exact_con(ms), rel_tol=1e-13)
+    assert math.isclose(ebf.conflict(*ms, base=2), _exact_con(ms) / math.log(2), rel_tol=1e-13)
+
+
+def test_conflict_when_only_the_dense_form_is_affordable(monkeypatch):
+    monkeypatch.setattr(ebf.rules, "MAX_FALLBACK_PAIRS", 0)
+    ms = _three_sources_near_total_conflict(1e-2)  # 1 − K ≈ 0.02: the dense form resolves it
+    assert math.isclose(ebf.conflict(*ms), _exact_con(ms), rel_tol=1e-10)
+    with pytest.raises(ebf.AccuracyError, match="to_exact"):
+        ebf.conflict(*_three_sources_near_total_conflict(1e-11))
+
+
+@pytest.mark.parametrize("base", [1, 1.0, 0, -2.0, float("nan"), float("inf"), "2", True, [2]])
+def test_conflict_rejects_a_bad_base(base):
+    F = Frame("ab")
+    m = MassFunction(F, {"a": 0.5, "ab": 0.5})
+    with pytest.raises(ebf.ParameterError, match="base"):
+        ebf.conflict(m, m, base=base)
+    assert ebf.conflict(m, MassFunction(F, {"b": 0.5, "ab": 0.5}), base=2) == pytest.approx(-math.log2(0.75))
+
+
+@pytest.mark.parametrize("eps", [1e-5, 8.5e-12, 5e-13, 5e-17])
+def test_dense_conjunctive_keeps_the_non_empty_masses(eps):
+    """Before: the dense conjunctive dropped every non-empty mass near 1 − K ≈ 1e-11 and normalize()
+    then called the sources flatly contradictory."""
+    ms = _three_sources_near_total_conflict(eps)
+    oracle = ebf.dempster_by_masses(*[m.to_exact() for m in ms]).to_float()
+    conj = ebf.conjunctive(*ms)
+    assert conj.normalize().isclose(oracle, atol=1e-12)
+    assert ebf.dempster(*ms).isclose(oracle, atol=1e-12)
+
+
+def test_dense_conjunctive_refuses_rather_than_claiming_flat_contradiction(monkeypatch):
+    ms = _three_sources_near_total_conflict(5e-13)
+    with pytest.raises(ebf.AccuracyError, match="not flatly contradictory"):
+        R.conjunctive_by_commonalities(*ms)
+    with pytest.raises(ebf.AccuracyError, match="conjunctive_by_masses"):
+        R.dempster_by_commonalities(*ms)
+    monkeypatch.setattr(ebf.rules, "MAX_FALLBACK_PAIRS", 0)
+    with pytest.raises(ebf.AccuracyError, match="to_exact"):
+        ebf.conjunctive(*ms)
+
+
+def test_dense_flat_contradiction_is_still_exact():
+    """Truly contradictory inputs on the dense path: m(∅) = 1, Con = inf, Dempster undefined."""
+    rng = np.random.default_rng(3)
+    parts = (0x00F, 0x0F0, 0xF00)
+    ms = []
+    for part in parts:
+        subs = np.array([s for s in range(1, F12.full + 1) if s & ~part == 0])
+        w = rng.random(subs.size)
+        ms.append(MassFunction.from_arrays(F12, subs, w, normalize=True))
+    ms = ms + [ms[0]] * 40  # enough pairs for the dense form
+    assert R._dense_is_cheaper(tuple(ms))
+    assert ebf.conjunctive(*ms).isclose(MassFunction(F12, {0: 1.0}), atol=1e-12)
+    assert ebf.conflict(*ms) == math.inf
+    with pytest.raises(TotalConflictError):
+        ebf.dempster(*ms)
+
+
+def test_dempster_whose_products_underflow():
+    """Products of ε = 1e-170 masses fall below 1e-324. Before: TotalConflictError claiming every
+    intersection is empty. Exact: each of a, b, c keeps ε²(1 − ε) of the mass, Θ keeps ε³."""
+    F = Frame("abc")
+    eps = 1e-170
+    ms = [MassFunction(F, {x: 1 - eps, "abc": eps}) for x in "abc"]
+    for rule in (ebf.dempster, R.dempster_by_masses):
+        m = rule(*ms)
+        assert m.isclose(MassFunction(F, {"a": 1 / 3, "b": 1 / 3, "c": 1 / 3}), atol=1e-15)
+        assert m["abc"] == pytest.approx(eps / 3, rel=1e-12)
+    assert ebf.conflict(*ms) == pytest.approx(340 * math.log(10) - math.log(3), rel=1e-14)
+    # the float route agrees with the exact one on the representable part
+    ex = ebf.dempster(*[m.to_exact() for m in ms]).to_float()
+    assert ex.isclose(ebf.dempster(*ms), atol=1e-15)
+
+
+def test_cautious_overflow_is_an_accuracy_error():
+    """m(Θ) = 1e-40 on five elements: the float products of weights overflow. Before: "the m vector
+    contains NaN". Now AccuracyError naming the exact route, which works."""
+    F = Frame("abcde")
+    rng = np.random.default_rng(0)
+    v = rng.random(32)
+    v[0] = v[-1] = 0
+    v = v / v.sum() * (1 - 1e-40)
+    v[-1] = 1e-40
+    m1, m2 = MassFunction.from_dense(F, v), MassFunction(F, {"a": 0.5, "abcde": 0.5})
+    for rule in (ebf.cautious, R.cautious_by_weights):
+        with pytest.raises(ebf.AccuracyError, match=r"float range.*to_exact"):
+            rule(m1, m2)
+    exact = ebf.cautious(m1.to_exact(), m2.to_exact())
+    assert exact == R.cautious_by_simple_functions(m1.to_exact(), m2.to_exact())
