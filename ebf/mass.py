@@ -302,14 +302,15 @@ class MassFunction(Mapping):
         frame = as_frame(frame)
         # a list is read element by element, so that [1, True] is not silently the int array [1, 1]
         masks = np.asarray(masks) if isinstance(masks, np.ndarray) else np.asarray(masks, dtype=object)
-        if masks.dtype == object and masks.size and frame.n <= 63 and all(
-                type(x) is int and 0 <= x <= frame.full for x in masks.ravel().tolist()):
-            masks = masks.astype(np.int64)
         if masks.dtype == object:
-            for x in masks.ravel():
+            flat = masks.ravel().tolist()
+            for x in flat:
                 if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)):
                     raise SubsetError(f"masks must be integers (bitmasks), got {x!r}")
-            masks = np.array([frame.mask(int(x)) for x in masks.ravel()], dtype=mask_dtype(frame.n)).reshape(masks.shape)
+            flat = [int(x) for x in flat]
+            if flat and (min(flat) < 0 or max(flat) > frame.full):
+                raise SubsetError(f"masks must lie in [0, 2**{frame.n}); got values from {min(flat)} to {max(flat)}")
+            masks = np.array(flat, dtype=mask_dtype(frame.n)).reshape(masks.shape)
         elif masks.size or masks.dtype.kind not in "iuf":
             if not np.issubdtype(masks.dtype, np.integer):
                 raise SubsetError(f"masks must be integers (bitmasks), got dtype {masks.dtype}")

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
+import ebf
 from ebf import Frame, SubsetError, bool_to_masks, masks_to_bool, popcount
 from strategies import frames
 
@@ -94,7 +95,7 @@ def test_bool_matrix_round_trip_and_popcount(n, data):
 
 
 def test_bool_to_masks_rejects_a_vector():
-    with pytest.raises(SubsetError, match="shape"):
+    with pytest.raises(ebf.ShapeError, match="shape"):
         bool_to_masks(np.array([True, False]))
 
 
