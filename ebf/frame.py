@@ -92,7 +92,7 @@ class Frame:
     """A frame of discernment Θ (Sect. 2.1): an ordered set of mutually exclusive labels.
 
     A subset A ⊆ Θ is an element of the power set 2^Θ on which a mass function m : 2^Θ → [0, 1]
-    lives (Eq. 2.1); here it is the integer bitmask with bit *i* set for every element *i* of A.
+    lives (Sect. 2.1.1); here it is the integer bitmask with bit *i* set for every element *i* of A.
 
     Parameters
     ----------

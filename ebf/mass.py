@@ -41,12 +41,56 @@ _MAX_SUPERSET_BITS = 20
 
 
 def as_frame(frame: Frame | str | Iterable) -> Frame:
-    """``frame`` itself if it is a :class:`Frame`, else ``Frame(frame)``."""
+    """``frame`` itself if it is a :class:`Frame`, else ``Frame(frame)``.
+
+    Parameters
+    ----------
+    frame : Frame or str or iterable of labels
+        A frame, or the labels of one.
+
+    Returns
+    -------
+    Frame
+
+    Raises
+    ------
+    FrameError
+        If the labels do not make a frame.
+
+    Examples
+    --------
+    >>> as_frame("ab")
+    Frame('ab')
+    """
     return frame if isinstance(frame, Frame) else Frame(frame)
 
 
 def same_frame(*ms: "MassFunction") -> Frame:
-    """The common frame of ``ms``; :class:`FrameMismatchError` if they differ."""
+    """The common frame of ``ms``; :class:`FrameMismatchError` if they differ.
+
+    Parameters
+    ----------
+    *ms : MassFunction
+        One or more mass functions.
+
+    Returns
+    -------
+    Frame
+        Their common frame.
+
+    Raises
+    ------
+    MassError
+        If an argument is not a MassFunction.
+    FrameMismatchError
+        If the frames differ.
+
+    Examples
+    --------
+    >>> m = MassFunction.vacuous("ab")
+    >>> same_frame(m, m)
+    Frame('ab')
+    """
     for m in ms:
         if not isinstance(m, MassFunction):
             raise MassError(f"expected a MassFunction, got {type(m).__name__}; build one with "
@@ -624,10 +668,35 @@ class MassFunction(Mapping):
     def to_dense(self, representation: str = "m") -> np.ndarray:
         """The whole function as a dense vector of length 2^n indexed by mask.
 
-        ``representation``: ``"m"``; ``"b"`` (Eq. 2.10); ``"bel"`` (Eq. 2.6–2.7);
-        ``"pl"`` (Eq. 2.12–2.15, computed as b(Θ) − b(Ā)); ``"q"`` (Eq. 2.17); ``"w"``, the
-        conjunctive weights of Eq. (2.46) (entry Θ set to 1 by convention; needs m(Θ) > 0).
-        All from O(n·2^n) butterfly transforms; exact (object) arrays for exact masses.
+        All from O(n·2^n) butterfly transforms (:mod:`ebf.transforms`); exact (object) arrays for exact masses.
+
+        Parameters
+        ----------
+        representation : {"m", "b", "bel", "pl", "q", "w"}
+            ``"m"``; ``"b"`` (Eq. 2.10); ``"bel"`` (Eq. 2.6–2.7); ``"pl"`` (Eq. 2.12–2.15, computed as
+            b(Θ) − b(Ā)); ``"q"`` (Eq. 2.17); ``"w"``, the conjunctive weights of Eq. (2.46) (entry Θ set
+            to 1 by convention; needs m(Θ) > 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            float64, or object of Fractions.
+
+        Raises
+        ------
+        OptionError
+            An unknown representation.
+        FrameTooLargeError
+            If 2^n entries are too many.
+        DogmaticError
+            ``"w"`` of a dogmatic mass function.
+        AccuracyError
+            ``"w"`` of float masses whose weights leave the float range.
+
+        Examples
+        --------
+        >>> MassFunction("ab", {"a": 0.5, "ab": 0.5}).to_dense("pl").tolist()
+        [0.0, 1.0, 0.5, 1.0]
         """
         n = self._frame.n
         v = T.dense_zeros(n, self._exact)
@@ -645,30 +714,118 @@ class MassFunction(Mapping):
     def _sum_where(self, cond: np.ndarray):
         return self._scalar(_sum(self._values[cond], self._exact))
 
-    def b(self, subset: SubsetLike):
-        """Implicability b(A) = Σ_{B ⊆ A} m(B), ∅ included (Eq. 2.10)."""
+    def b(self, subset: SubsetLike) -> float | Fraction:
+        """Implicability b(A) = Σ_{B ⊆ A} m(B), ∅ included (Eq. 2.10).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            b(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_subset(self._masks, mask))
 
-    def bel(self, subset: SubsetLike):
-        """Belief bel(A) = Σ_{∅ ≠ B ⊆ A} m(B) (Eq. 2.6–2.7)."""
+    def bel(self, subset: SubsetLike) -> float | Fraction:
+        """Belief bel(A) = Σ_{∅ ≠ B ⊆ A} m(B) (Eq. 2.6–2.7).
+
+        Subadditive: bel(A) + bel(Ā) ≤ 1 (Eq. 2.1), with equality for every A iff m is Bayesian
+        (then bel = pl = P, Eq. 2.28).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            bel(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_subset(self._masks, mask) & (self._masks != 0))
 
-    def pl(self, subset: SubsetLike):
-        """Plausibility pl(A) = Σ_{B ∩ A ≠ ∅} m(B) (Eq. 2.14–2.15)."""
+    def pl(self, subset: SubsetLike) -> float | Fraction:
+        """Plausibility pl(A) = Σ_{B ∩ A ≠ ∅} m(B) (Eq. 2.14–2.15).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            pl(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_intersect(self._masks, mask))
 
-    def q(self, subset: SubsetLike):
-        """Commonality q(A) = Σ_{B ⊇ A} m(B) (Eq. 2.17)."""
+    def q(self, subset: SubsetLike) -> float | Fraction:
+        """Commonality q(A) = Σ_{B ⊇ A} m(B) (Eq. 2.17).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            q(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_superset(self._masks, mask))
 
-    def w(self, subset: SubsetLike):
+    def w(self, subset: SubsetLike) -> float | Fraction:
         """Conjunctive weight w(A) = Π_{B ⊇ A} q(B)^{(−1)^{|B|−|A|+1}} for A ≠ Θ (Eq. 2.46).
 
         Enumerates the 2^{n−|A|} supersets of A; needs a non-dogmatic m (m(Θ) > 0).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            w(A) > 0 (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame, or is Θ (w is not defined there).
+        DogmaticError
+            If m(Θ) = 0.
+        FrameTooLargeError
+            If A has more than 2^20 supersets.
+        AccuracyError
+            (floats) If the product leaves the float range.
         """
         mask = self._frame.mask(subset)
         n = self._frame.n
@@ -688,10 +845,29 @@ class MassFunction(Mapping):
                     extra |= bit
             qB = self.q(mask | extra)
             result = result * qB if (bin(s).count("1") + 1) % 2 == 0 else result / qB
+        if not self._exact and not (0 < result < math.inf):
+            raise AccuracyError(f"w({self._frame.format(mask)}) leaves the float range (m(Θ) = {self[self._frame.full]:.3g} "
+                                "is too small for float products of commonalities); use m.to_exact()")
         return result
 
-    def pl_by_bel(self, subset: SubsetLike):
-        """pl(A) = bel(Θ) − bel(Ā) (Eq. 2.12); equals :meth:`pl` (tested)."""
+    def pl_by_bel(self, subset: SubsetLike) -> float | Fraction:
+        """pl(A) = bel(Θ) − bel(Ā) (Eq. 2.12); equals :meth:`pl` (tested).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            pl(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self.bel(self._frame.full) - self.bel(self._frame.full ^ mask)
 
@@ -709,7 +885,18 @@ class MassFunction(Mapping):
     def normalize(self) -> "MassFunction":
         """m'(A) = m(A) / (1 − m(∅)) for A ≠ ∅, m'(∅) = 0 (Eq. 2.4).
 
-        Raises :class:`TotalConflictError` if m(∅) = 1.
+        The divisor is the sum of the non-empty masses (not 1 − m(∅), which cancels under high conflict);
+        huge or tiny float masses are first scaled by a power of two, so nothing overflows.
+
+        Returns
+        -------
+        MassFunction
+            The normalized mass function.
+
+        Raises
+        ------
+        TotalConflictError
+            If m(∅) = 1 (no non-empty focal set).
         """
         # own masks are sorted and unique: no re-aggregation needed
         return MassFunction._from_arrays(self._frame, self._masks.copy(), self._values.copy(), self._exact, normalize=True,

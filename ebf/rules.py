@@ -223,7 +223,26 @@ def _superset_mobius(q: np.ndarray) -> np.ndarray:
 def conjunctive_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
     """Conjunctive rule by its definition, m(A) = Σ_{B ∩ C = A} m1(B) m2(C) (Eq. 2.39).
 
-    Vectorised over all pairs of focal sets; O(|F1|·|F2|) per pair of inputs.
+    Vectorised over all pairs of focal sets; O(|F1|·|F2|) per pair of inputs. Products of float masses
+    are rounded once each, so the result is accurate to a few ulp even under near-total conflict.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The unnormalized combination (conflict on ∅).
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
     """
     ms, exact = _common((m1, m2) + more)
     masks, vals = _fold_pairwise(ms, np.bitwise_and)
@@ -233,7 +252,31 @@ def conjunctive_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunctio
 def conjunctive_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
     """Conjunctive rule as a product of commonalities, q(A) = q1(A) q2(A) (Eq. 2.40).
 
-    Dense: O(k·n·2^n) for k inputs on a frame of n elements.
+    Dense: O(k·n·2^n) for k inputs on a frame of n elements. The transform back to masses (Eq. 2.18)
+    has an absolute rounding error of about n·2^n ulp, so for float inputs whose non-empty masses are
+    at that level it refuses instead of reporting a flat contradiction the inputs do not have.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The unnormalized combination (conflict on ∅).
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    FrameTooLargeError
+        If the frame is too large for dense vectors.
+    AccuracyError
+        (float inputs) If 1 − K sinks into the transform's rounding noise although K < 1.
     """
     ms, exact = _common((m1, m2) + more)
     q = _dense_product(ms, "q")
@@ -259,7 +302,31 @@ def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> Mass
     """Smets' conjunctive rule ⊙ (Eq. 2.39–2.40): Dempster's rule without normalization.
 
     Always defined; conflict stays on ∅ (flatly contradictory inputs give m(∅) = 1).
-    Computed in whichever of the mass form (2.39) and the commonality form (2.40) is cheaper.
+    Computed in whichever of the mass form (2.39) and the commonality form (2.40) is cheaper; for float
+    inputs under near-total conflict (1 − K < ``DENSE_CONFLICT_LIMIT``) the dense form falls back to the
+    pairwise one, whose non-empty masses stay accurate, so that ``conjunctive(...).normalize()`` equals
+    Dempster's rule.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The unnormalized combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    AccuracyError
+        (float inputs) If the conflict is so high that the dense form would lose the non-empty masses
+        to rounding; the message names the pairwise and exact alternatives.
 
     Examples
     --------
@@ -305,7 +372,29 @@ def dempster_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) 
     """Dempster's rule by its definition (Eq. 2.30–2.32).
 
     m(A) = η Σ_{B ∩ C = A} m1(B) m2(C) for A ≠ ∅, m(∅) = 0, with
-    η⁻¹ = 1 − Σ_{B ∩ C = ∅} m1(B) m2(C).
+    η⁻¹ = 1 − Σ_{B ∩ C = ∅} m1(B) m2(C), computed as the sum of the non-empty products (no cancellation).
+    Where float products of masses could underflow (below 1e-308), each product carries its own
+    unbounded exponent, so the normalized result stays accurate (e.g. three sources with masses 1e-170).
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The normalized combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    TotalConflictError
+        If the inputs are flatly contradictory (K = 1).
     """
     ms, exact = _common((m1, m2) + more)
     if exact or not _float_underflows(ms):
@@ -322,6 +411,31 @@ def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFun
     """Dempster's rule in commonality form (Eq. 2.36–2.38).
 
     q(A) = η q1(A) q2(A) for A ≠ ∅, q(∅) = 1, η⁻¹ = Σ_{B ≠ ∅} (−1)^{|B|+1} q1(B) q2(B).
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The normalized combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    TotalConflictError
+        If the inputs are flatly contradictory (K = 1).
+    AccuracyError
+        (float inputs) If η⁻¹ = 1 − K is at the level of the alternating sum's rounding noise
+        although K < 1; use :func:`dempster_by_masses` or exact inputs.
+    FrameTooLargeError
+        If the frame is too large for dense vectors.
     """
     ms, exact = _common((m1, m2) + more)
     q = _dense_product(ms, "q")
@@ -344,10 +458,28 @@ def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
     Meant for normalized inputs from distinct evidence (Sect. 2.5); unnormalized inputs
     are accepted and their ∅ mass counts as conflict.
 
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The normalized combination.
+
     Raises
     ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
     TotalConflictError
         If the inputs are flatly contradictory; the conjunctive rule is defined there.
+    AccuracyError
+        (float inputs) If the conflict is so high that the dense form would lose the non-empty masses
+        to rounding; the message names the pairwise and exact alternatives.
 
     Examples
     --------
@@ -392,8 +524,34 @@ def dempster(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
 
 # -- weight of conflict (2.33–2.34) --------------------------------------------------------------
 
-def conflict_mass(m1: MassFunction, m2: MassFunction, *more: MassFunction):
-    """The conflict K = Σ_{B ∩ C = ∅} m1(B) m2(C) = m_{1⊙2}(∅) (the sum in Eq. 2.32/2.33)."""
+def conflict_mass(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> float | Fraction:
+    """The conflict K = Σ_{B ∩ C = ∅} m1(B) m2(C) = m_{1⊙2}(∅) (the sum in Eq. 2.32/2.33).
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    float or Fraction
+        K (a Fraction for exact inputs).
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    AccuracyError
+        As :func:`conjunctive`.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("ab")
+    >>> conflict_mass(MassFunction(F, {"a": 0.5, "ab": 0.5}), MassFunction(F, {"b": 0.5, "ab": 0.5}))
+    0.25
+    """
     return conjunctive(m1, m2, *more)[0]
 
 
@@ -473,14 +631,54 @@ def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: floa
 # -- disjunctive rule (2.41, 2.42) -------------------------------------------------------------
 
 def disjunctive_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
-    """Disjunctive rule by its definition, m(A) = Σ_{B ∪ C = A} m1(B) m2(C) (Eq. 2.41)."""
+    """Disjunctive rule by its definition, m(A) = Σ_{B ∪ C = A} m1(B) m2(C) (Eq. 2.41).
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The disjunctive combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    """
     ms, exact = _common((m1, m2) + more)
     masks, vals = _fold_pairwise(ms, np.bitwise_or)
     return _result(ms, masks, vals, exact)
 
 
 def disjunctive_by_implicabilities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
-    """Disjunctive rule as a product of implicabilities, b(A) = b1(A) b2(A) (Eq. 2.42)."""
+    """Disjunctive rule as a product of implicabilities, b(A) = b1(A) b2(A) (Eq. 2.42).
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The disjunctive combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    FrameTooLargeError
+        If the frame is too large for dense vectors.
+    """
     ms, exact = _common((m1, m2) + more)
     b = _dense_product(ms, "b")
     return _from_dense(ms, T.transform_inplace(b, superset=False, op="-"), exact)
@@ -491,6 +689,31 @@ def disjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> Mass
 
     Computed in whichever of the mass form (2.41) and the implicability form (2.42) is cheaper.
     (The converted thesis text prints the rule's circled ∪ as ⊕ in Sect. 2.2.3.)
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The disjunctive combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("abc")
+    >>> disjunctive(MassFunction(F, {"a": 1.0}), MassFunction(F, {"b": 1.0}))["ab"]
+    1.0
     """
     ms = (m1, m2) + more
     _common(ms)
@@ -507,6 +730,34 @@ def yager(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFuncti
     (The thesis writes ⊗ in Eq. 2.43 where the conjunctive ⊙ is meant.) For more than two
     inputs the conflict of the joint conjunctive combination goes to Θ (Yager's rule is not
     associative, so this differs from folding it pairwise).
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        A normalized mass function.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    AccuracyError
+        (float inputs) If the conflict is so high that the dense form would lose the non-empty masses
+        to rounding; the message names the pairwise and exact alternatives.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("ab")
+    >>> yager(MassFunction(F, {"a": 1.0}), MassFunction(F, {"b": 1.0})).is_vacuous
+    True
     """
     m = conjunctive(m1, m2, *more)
     masks, vals = m.masks.copy(), m.masses.copy()
@@ -522,6 +773,33 @@ def dubois_prade(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> Mas
     For more than two inputs each tuple of focal sets gives its product to the joint
     intersection, or to the joint union if that intersection is empty (the rule is not
     associative). Equals Yager's rule on a two-element frame.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        A normalized mass function.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    MassError
+        If an input is not normalized (m(∅) > 0).
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> F = Frame("abc")
+    >>> dubois_prade(MassFunction(F, {"a": 1.0}), MassFunction(F, {"b": 1.0}))["ab"]
+    1.0
     """
     ms, exact = _common((m1, m2) + more)
     for m in ms:
@@ -559,6 +837,31 @@ def cautious_by_weights(m1: MassFunction, m2: MassFunction, *more: MassFunction)
 
     The weights come from multiplicative Möbius transforms of the commonalities (no logs),
     so exact inputs give exact results.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The (unnormalized) cautious combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    DogmaticError
+        If an input has m(Θ) = 0.
+    AccuracyError
+        (float inputs) If the products of weights leave the float range (m(Θ) tiny, e.g. 1e-40 on
+        five elements); exact inputs work.
+    FrameTooLargeError
+        If the frame is too large for dense vectors.
     """
     ms, exact = _common((m1, m2) + more)
     ws = _weights(ms)
@@ -575,6 +878,28 @@ def cautious_by_simple_functions(m1: MassFunction, m2: MassFunction, *more: Mass
 
     A^w has m(A) = 1 − w and m(Θ) = w; for w > 1 its "mass" on A is negative (Smets 1995), so the
     combination runs on raw arrays. Exponential in 2^n pairs; the tests' oracle.
+
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The (unnormalized) cautious combination.
+
+    Raises
+    ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
+    DogmaticError
+        If an input has m(Θ) = 0.
+    AccuracyError
+        (float inputs) If the conjunctive weights leave the float range.
     """
     ms, exact = _common((m1, m2) + more)
     ws = _weights(ms)
@@ -599,10 +924,34 @@ def cautious(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFun
     conjunctive ⊙ of simple functions, Denœux 2008). The vacuous function is neutral only for
     separable m (all w(A) ≤ 1): where some w(A) > 1, min(w(A), 1) = 1 discards that weight.
 
+    Parameters
+    ----------
+    m1, m2, *more : MassFunction
+        Two or more mass functions on the same frame (Fractions throughout for an exact result;
+        one float input makes the result float).
+
+    Returns
+    -------
+    MassFunction
+        The (unnormalized) cautious combination.
+
     Raises
     ------
+    FrameMismatchError
+        If the frames differ.
+    MassError
+        If an argument is not a MassFunction.
     DogmaticError
         If an input has m(Θ) = 0 (its weights are undefined); discount it first.
+    AccuracyError
+        (float inputs) If the products of weights leave the float range; exact inputs work.
+
+    Examples
+    --------
+    >>> from ebf import Frame, MassFunction
+    >>> m = MassFunction(Frame("ab"), {"a": 0.5, "ab": 0.5})
+    >>> cautious(m, m) == m
+    True
     """
     return cautious_by_weights(m1, m2, *more)
 

@@ -26,7 +26,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from .errors import FrameTooLargeError, ShapeError
+from .errors import AccuracyError, FrameError, FrameTooLargeError, ShapeError
+from .validation import as_masses, check_count, check_option
 
 __all__ = [
     "MAX_DENSE_BITS",
@@ -52,7 +53,27 @@ MAX_EXACT_DENSE_BITS = 20
 
 
 def check_dense_size(n: int, exact: bool = False) -> None:
-    """Raise :class:`FrameTooLargeError` if a dense 2^n vector is too large."""
+    """Raise :class:`FrameTooLargeError` if a dense 2^n vector is too large.
+
+    Parameters
+    ----------
+    n : int
+        Number of frame elements.
+    exact : bool
+        Whether the vector would hold Fractions (limit 2^20) rather than floats (limit 2^26).
+
+    Raises
+    ------
+    FrameError
+        If ``n`` is not a non-negative integer.
+    FrameTooLargeError
+        If 2^n entries exceed the limit.
+
+    Examples
+    --------
+    >>> check_dense_size(10)  # fine: 1024 floats
+    """
+    n = check_count(n, "n (the number of frame elements)", error=FrameError)
     limit = MAX_EXACT_DENSE_BITS if exact else MAX_DENSE_BITS
     if n > limit:
         kind = "exact (Fraction)" if exact else "float"
@@ -64,7 +85,30 @@ def check_dense_size(n: int, exact: bool = False) -> None:
 
 
 def dense_zeros(n: int, exact: bool) -> np.ndarray:
-    """A zero vector of length 2^n: float64, or object filled with ``Fraction(0)``."""
+    """A zero vector of length 2^n: float64, or object filled with ``Fraction(0)``.
+
+    Parameters
+    ----------
+    n : int
+        Number of frame elements.
+    exact : bool
+        Fractions (object dtype) instead of floats.
+
+    Returns
+    -------
+    numpy.ndarray
+        The zero vector, indexed by subset mask.
+
+    Raises
+    ------
+    FrameError, FrameTooLargeError
+        As :func:`check_dense_size`.
+
+    Examples
+    --------
+    >>> dense_zeros(2, exact=False).tolist()
+    [0.0, 0.0, 0.0, 0.0]
+    """
     check_dense_size(n, exact)
     if exact:
         return np.full(1 << n, Fraction(0), dtype=object)
@@ -79,14 +123,25 @@ def _bits(v: np.ndarray) -> int:
     return n
 
 
-def _prepare(v: np.ndarray) -> np.ndarray:
-    """A private, contiguous float64 (or object) copy of ``v`` that the passes may overwrite."""
-    arr = np.asarray(v)
+def _prepare(v: np.ndarray, divides: bool = False) -> np.ndarray:
+    """A private, contiguous float64 (or Fraction object) copy of ``v`` that the passes may overwrite.
+
+    Entries must be finite real numbers (an object array of ints/Fractions stays exact); a
+    transform that divides (``divides``) also needs them non-zero.
+    """
+    arr = v if isinstance(v, np.ndarray) else np.asarray(v, dtype=object)
     if arr.ndim != 1:
         raise ShapeError(f"a dense vector must be 1-d of length 2^n, got shape {arr.shape}")
-    # one copy only: astype(copy=True) already yields a fresh C-contiguous array
-    out = arr.copy() if arr.dtype == object else arr.astype(np.float64, copy=True)
-    check_dense_size(_bits(out), exact=out.dtype == object)
+    _bits(arr)
+    check_dense_size(_bits(arr), exact=arr.dtype == object)
+    if arr.dtype.kind in "iu":
+        arr = arr.astype(np.float64)
+    # as_masses returns a fresh array (astype copies; object arrays are rebuilt)
+    out, _ = as_masses(arr, "the dense vector", nonnegative=False, error=ShapeError)
+    if out is arr:
+        out = out.copy()
+    if divides and (np.any(out == 0) if out.dtype != object else any(x == 0 for x in out)):
+        raise ShapeError("a multiplicative Möbius transform divides by the entries, so they must be non-zero")
     return out
 
 
@@ -126,12 +181,16 @@ def transform_inplace(out: np.ndarray, superset: bool, op: str) -> np.ndarray:
     Raises
     ------
     ShapeError
-        If ``out`` is not a writeable contiguous 1-d array.
+        If ``out`` is not a writeable contiguous 1-d float64/object array of length 2^n.
+    OptionError
+        For an unknown ``op``.
     """
-    if out.ndim != 1 or not out.flags.c_contiguous or not out.flags.writeable:
-        raise ShapeError("an in-place dense transform needs a writeable, contiguous 1-d array")
+    if not isinstance(out, np.ndarray) or out.ndim != 1 or not out.flags.c_contiguous or not out.flags.writeable:
+        raise ShapeError("an in-place dense transform needs a writeable, contiguous 1-d numpy array")
+    if out.dtype != object and out.dtype != np.float64:
+        raise ShapeError(f"an in-place dense transform needs a float64 or object (Fraction) array, got {out.dtype}")
     n = _bits(out)
-    ufunc = _UFUNCS[op]
+    ufunc = _UFUNCS[check_option(op, tuple(_UFUNCS), "op")]
     src, dst = (1, 0) if superset else (0, 1)
     bufsize = np.getbufsize() if n > _DIRECT_BLOCK_BITS else None
     try:
@@ -162,7 +221,46 @@ def transform_inplace(out: np.ndarray, superset: bool, op: str) -> np.ndarray:
 
 
 def _butterfly(v: np.ndarray, superset: bool, op: str) -> np.ndarray:
-    return transform_inplace(_prepare(v), superset, op)
+    out = _prepare(v, divides=op == "/")
+    if out.dtype == object:
+        return transform_inplace(out, superset, op)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        out = transform_inplace(out, superset, op)
+    if not np.all(np.isfinite(out)):
+        raise AccuracyError("the transform overflowed the float range (an entry became inf or NaN); "
+                            "pass an object array of Fractions for exact arithmetic")
+    return out
+
+
+_TRANSFORM_DOC = """
+
+    Parameters
+    ----------
+    v : array_like
+        A dense vector of length 2^n indexed by subset mask: finite real numbers; an object array
+        of ints/Fractions is transformed exactly.{extra}
+
+    Returns
+    -------
+    numpy.ndarray
+        A new vector (float64, or object of Fractions).
+
+    Raises
+    ------
+    ShapeError
+        Not 1-d of length 2^n, non-real or non-finite entries{zero}.
+    FrameTooLargeError
+        Beyond 2^26 float (2^20 exact) entries.
+    AccuracyError
+        A float result that overflows.
+"""
+
+
+def _document(fn, example: str, divides: bool = False):
+    fn.__doc__ += _TRANSFORM_DOC.format(
+        extra=" Every entry must be non-zero (the transform divides by them)." if divides else "",
+        zero=", or a zero entry" if divides else "") + example
+    return fn
 
 
 def subset_zeta(v: np.ndarray) -> np.ndarray:
@@ -205,6 +303,78 @@ def superset_mobius_mul(v: np.ndarray) -> np.ndarray:
     return _butterfly(v, superset=True, op="/")
 
 
+_document(subset_zeta, """
+    Examples
+    --------
+    >>> subset_zeta([0.0, 0.5, 0.25, 0.25]).tolist()  # m -> b on a two-element frame
+    [0.0, 0.5, 0.25, 1.0]
+""")
+_document(subset_mobius, """
+    Examples
+    --------
+    >>> subset_mobius([0.0, 0.5, 0.25, 1.0]).tolist()
+    [0.0, 0.5, 0.25, 0.25]
+""")
+_document(superset_zeta, """
+    Examples
+    --------
+    >>> superset_zeta([0.0, 0.5, 0.25, 0.25]).tolist()  # m -> q
+    [1.0, 0.75, 0.5, 0.25]
+""")
+_document(superset_mobius, """
+    Examples
+    --------
+    >>> superset_mobius([1.0, 0.75, 0.5, 0.25]).tolist()
+    [0.0, 0.5, 0.25, 0.25]
+""")
+_document(subset_zeta_mul, """
+    Examples
+    --------
+    >>> subset_zeta_mul([1.0, 2.0, 3.0, 4.0]).tolist()
+    [1.0, 2.0, 3.0, 24.0]
+""")
+_document(subset_mobius_mul, """
+    Examples
+    --------
+    >>> subset_mobius_mul([1.0, 2.0, 3.0, 24.0]).tolist()
+    [1.0, 2.0, 3.0, 4.0]
+""", divides=True)
+_document(superset_zeta_mul, """
+    Examples
+    --------
+    >>> superset_zeta_mul([1.0, 2.0, 3.0, 4.0]).tolist()
+    [24.0, 8.0, 12.0, 4.0]
+""")
+_document(superset_mobius_mul, """
+    Examples
+    --------
+    >>> superset_mobius_mul([24.0, 8.0, 12.0, 4.0]).tolist()
+    [1.0, 2.0, 3.0, 4.0]
+""", divides=True)
+
+
 def complement_index(n: int) -> np.ndarray:
-    """Index array mapping A to Θ \\ A (so ``v[complement_index(n)]`` is ``A ↦ v(Ā)``)."""
+    """Index array mapping A to Θ \\ A (so ``v[complement_index(n)]`` is ``A ↦ v(Ā)``).
+
+    Parameters
+    ----------
+    n : int
+        Number of frame elements.
+
+    Returns
+    -------
+    numpy.ndarray
+        int64 array of length 2^n with entry A equal to the mask of Θ \\ A.
+
+    Raises
+    ------
+    FrameError, FrameTooLargeError
+        As :func:`check_dense_size`.
+
+    Examples
+    --------
+    >>> complement_index(2).tolist()
+    [3, 2, 1, 0]
+    """
+    check_dense_size(n)
     return (1 << n) - 1 - np.arange(1 << n, dtype=np.int64)

@@ -324,7 +324,8 @@ def _is_exact_mass(x: Any) -> bool:
     return isinstance(x, (int, Fraction, np.integer)) and not isinstance(x, (bool, np.bool_))
 
 
-def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) -> tuple[np.ndarray, bool]:
+def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True,
+              error: type[EBFError] = MassError) -> tuple[np.ndarray, bool]:
     """Check masses (or another dense set function's values) and convert them, exactly where possible.
 
     The one mass-value check behind :class:`~ebf.mass.MassFunction`, ``MassFunction.from_arrays`` and
@@ -341,8 +342,11 @@ def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) ->
     name : str
         What they are, for the message.
     nonnegative : bool
-        Also refuse negative values (masses are >= 0, Eq. 2.1); False for representations such as
+        Also refuse negative values (masses are >= 0, Sect. 2.1.1); False for representations such as
         the conjunctive weights whose entries are checked later.
+    error : subclass of EBFError
+        The class raised (default :class:`~ebf.errors.MassError`; the dense transforms, which take
+        any real vector, pass :class:`~ebf.errors.ShapeError`).
 
     Returns
     -------
@@ -354,7 +358,8 @@ def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) ->
     Raises
     ------
     MassError
-        A non-real entry, NaN/inf, a float too large to hold, or (with ``nonnegative``) a negative value.
+        (or ``error``) A non-real entry, NaN/inf, a float too large to hold, or (with
+        ``nonnegative``) a negative value.
 
     Examples
     --------
@@ -369,19 +374,19 @@ def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) ->
         try:
             raw = np.asarray(values, dtype=object) if not isinstance(values, np.ndarray) else values
         except (TypeError, ValueError) as exc:
-            raise MassError(f"{name} must be an array of real numbers: {exc}") from None
+            raise error(f"{name} must be an array of real numbers: {exc}") from None
     kind = raw.dtype.kind
     if kind == "b":
-        raise MassError(f"{name} must be real numbers, got booleans; write 1.0/0.0 (or Fractions) explicitly")
+        raise error(f"{name} must be real numbers, got booleans; write 1.0/0.0 (or Fractions) explicitly")
     if kind not in "iufO":
-        raise MassError(f"{name} must be real numbers, got an array of dtype {raw.dtype} "
+        raise error(f"{name} must be real numbers, got an array of dtype {raw.dtype} "
                         "(strings and complex numbers are not masses)")
     if kind == "O":
         flat = raw.ravel().tolist()
         for v in flat:
             if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.integer, np.floating)):
                 hint = " (complex numbers are not masses)" if isinstance(v, (complex, np.complexfloating)) else ""
-                raise MassError(f"{name} must be real numbers; {v!r} ({type(v).__name__}) is not one{hint}")
+                raise error(f"{name} must be real numbers; {v!r} ({type(v).__name__}) is not one{hint}")
         exact = all(_is_exact_mass(v) for v in flat)
         if exact:
             arr = np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in flat],
@@ -390,7 +395,7 @@ def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) ->
             try:
                 arr = np.array([float(v) for v in flat], dtype=np.float64).reshape(raw.shape)
             except OverflowError:
-                raise MassError(f"{name}: a value is too large for a float; scale the masses down "
+                raise error(f"{name}: a value is too large for a float; scale the masses down "
                                 "(or give them all as Fractions)") from None
     elif kind in "iu":
         exact = True
@@ -401,10 +406,10 @@ def as_masses(values: Any, name: str = "masses", *, nonnegative: bool = True) ->
     if not exact:
         bad = ~np.isfinite(arr)
         if bad.any():
-            raise MassError(f"{name}: {float(arr[bad].ravel()[0])} is not a finite number (NaN or inf); "
+            raise error(f"{name}: {float(arr[bad].ravel()[0])} is not a finite number (NaN or inf); "
                             "masses must be finite and in [0, 1]")
     if nonnegative and arr.size:
         neg = arr < 0
         if np.any(neg):
-            raise MassError(f"{name}: {arr[neg].ravel()[0]} is negative; masses must be >= 0")
+            raise error(f"{name}: {arr[neg].ravel()[0]} is negative; masses must be >= 0")
     return arr, exact
