@@ -32,6 +32,24 @@ __all__ = [
 ]
 
 
+def _asarray_no_bools(a: Any, name: str, error: type[EBFError]) -> np.ndarray:
+    """``np.asarray(a)``, but a (nested) list holding a bool is refused rather than read as 0/1."""
+    if isinstance(a, np.ndarray):
+        return a
+    try:
+        raw = np.asarray(a)
+    except (TypeError, ValueError) as exc:  # ragged nesting, unconvertible objects
+        raise error(f"{name} must be a rectangular array of numbers: {exc}") from None
+    if raw.dtype.kind in "iuf" and raw.size and not isinstance(a, (numbers.Number, np.generic)):
+        try:
+            flat = np.asarray(a, dtype=object).ravel().tolist()
+        except (TypeError, ValueError):
+            flat = []
+        if any(isinstance(x, (bool, np.bool_)) for x in flat):
+            raise error(f"{name} must hold numbers, not booleans")
+    return raw
+
+
 def check_rng(rng: Any, name: str = "rng") -> np.random.Generator:
     """Return ``rng`` if it is a :class:`numpy.random.Generator`, else raise :class:`RandomStateError`.
 
@@ -85,6 +103,11 @@ def check_option(value: Any, options: Sequence[str], name: str) -> str:
     ------
     OptionError
         If ``value`` is not one of ``options``.
+
+    Examples
+    --------
+    >>> check_option("systematic", ("multinomial", "systematic"), "method")
+    'systematic'
     """
     if not isinstance(value, str) or value not in options:
         listed = ", ".join(repr(o) for o in options)
@@ -200,9 +223,14 @@ def as_finite_array(a: Any, name: str, *, shape: tuple[int | None, ...] | None =
     ShapeError
         Wrong shape or number of dimensions, a non-real dtype, or NaN/inf entries.
     """
-    raw = np.asarray(a)
+    raw = _asarray_no_bools(a, name, ShapeError)
     if raw.dtype == bool or raw.dtype.kind not in "iuf":
         raise ShapeError(f"{name} must hold real numbers, got dtype {raw.dtype}")
+    if np.dtype(dtype).kind in "iu" and raw.dtype.kind == "f":
+        if not np.all(np.isfinite(raw)):
+            raise ShapeError(f"{name} must be finite, but contains NaN or inf")
+        if np.any(raw != np.round(raw)):
+            raise ShapeError(f"{name} must hold whole numbers (dtype {np.dtype(dtype)}), got fractional values")
     arr = raw.astype(dtype, copy=False)
     if shape is not None:
         if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
@@ -237,13 +265,22 @@ def as_probability_vector(p: Any, name: str, *, axis: int = -1, atol: float = 1e
     Raises
     ------
     MassError
-        NaN/inf or negative entries, or sums other than 1.
+        NaN/inf or negative entries, non-real entries (booleans included), or sums other than 1.
+    ShapeError
+        If ``p`` has no axis ``axis``.
+
+    Examples
+    --------
+    >>> as_probability_vector([0.25, 0.75], "p").tolist()
+    [0.25, 0.75]
     """
-    raw = np.asarray(p)
+    raw = _asarray_no_bools(p, name, MassError)
     if raw.dtype == bool or raw.dtype.kind not in "iuf":
         raise MassError(f"{name} must hold probabilities (real numbers), got dtype {raw.dtype}")
     arr = raw.astype(float)
-    if arr.ndim == 0 or arr.shape[axis] == 0:
+    if arr.ndim == 0 or not -arr.ndim <= axis < arr.ndim:
+        raise ShapeError(f"{name} must have an axis {axis} to sum over, got shape {arr.shape}")
+    if arr.shape[axis] == 0:
         raise MassError(f"{name} must be a non-empty probability vector, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)) or (arr < 0).any():
         raise MassError(f"{name} must be finite and non-negative")
@@ -277,7 +314,7 @@ def as_likelihoods(l: Any, name: str = "likelihoods", *, size: int | None = None
     LikelihoodError
         Wrong number of entries, NaN, or values outside [0, 1].
     """
-    raw = np.asarray(l)
+    raw = _asarray_no_bools(l, name, LikelihoodError)
     if raw.dtype == bool or raw.dtype.kind not in "iuf":
         raise LikelihoodError(f"{name} must hold real numbers in [0, 1], got dtype {raw.dtype}")
     arr = raw.astype(float)
@@ -311,7 +348,7 @@ def check_index(i: Any, n: int, name: str) -> np.ndarray:
     SubsetError
         A non-integer index, or one outside [0, n).
     """
-    arr = np.asarray(i)
+    arr = _asarray_no_bools(i, name, SubsetError)
     if arr.dtype == bool or (arr.size and arr.dtype.kind not in "iu"):
         raise SubsetError(f"{name} must be integer indices in [0, {n}), got dtype {arr.dtype}")
     arr = arr.astype(np.int64)

@@ -220,3 +220,66 @@ def test_total_conflict_messages_name_the_fix():
         MassFunction(F, {"": 1}).normalize()
     with pytest.raises(TotalConflictError, match="BetP is undefined"):
         ebf.pignistic(MassFunction(F, {"": 1}))
+
+
+# -- the table of ebf.errors: "who raises what" stays true ----------------------------------------------
+
+def _table_cases():
+    F2 = Frame("ab")
+    m = MassFunction(F2, {"a": 0.5, "ab": 0.5})
+    dogmatic = MassFunction(F2, {"a": 0.5, "b": 0.5})
+    return [
+        (ebf.FrameError, lambda: Frame([])),
+        (ebf.FrameError, lambda: ebf.mask_dtype(-1)),
+        (ebf.FrameError, lambda: ebf.check_dense_size(2.5)),
+        (ebf.SubsetError, lambda: F2.mask("z")),
+        (ebf.SubsetError, lambda: MassFunction.from_arrays(F2, [1.5], [1.0])),
+        (ebf.SubsetError, lambda: ebf.popcount([-1])),
+        (ebf.SubsetError, lambda: ebf.masks_to_bool([4], 2)),
+        (ebf.SubsetError, lambda: ebf.check_index(3, 3, "i")),
+        (ebf.MassError, lambda: MassFunction.from_dense(F2, [0, True, 0, 0])),
+        (ebf.MassError, lambda: ebf.as_masses(["x"])),
+        (ebf.MassError, lambda: ebf.as_probability_vector([0.5, 0.6], "p")),
+        (ebf.MassError, lambda: ebf.combine([])),
+        (ebf.MassError, lambda: ebf.dempster(m, 1)),
+        (ebf.MassError, lambda: ebf.dubois_prade(MassFunction(F2, {0: 0.5, "a": 0.5}), m)),
+        (ebf.MassError, lambda: ebf.discount(m, 2.0)),
+        (ebf.FrameMismatchError, lambda: ebf.same_frame(m, MassFunction.vacuous("xy"))),
+        (ebf.TotalConflictError, lambda: ebf.dempster(MassFunction(F2, {"a": 1}), MassFunction(F2, {"b": 1}))),
+        (ebf.TotalConflictError, lambda: MassFunction(F2, {0: 1.0}).normalize()),
+        (ebf.TotalConflictError, lambda: ebf.condition(MassFunction(F2, {"a": 1.0}), "b")),
+        (ebf.TotalConflictError, lambda: ebf.pignistic_vector(MassFunction(F2, {0: 1.0}))),
+        (ebf.DogmaticError, lambda: ebf.cautious(dogmatic, m)),
+        (ebf.DogmaticError, lambda: dogmatic.to_dense("w")),
+        (ebf.LikelihoodError, lambda: ebf.as_likelihoods([1.5])),
+        (ebf.FrameTooLargeError, lambda: ebf.check_dense_size(40)),
+        (ebf.AccuracyError, lambda: ebf.superset_zeta_mul([1e300, 1e300, 1e300, 1e300])),
+        (ebf.OptionError, lambda: ebf.combine([m, m], "nope")),
+        (ebf.OptionError, lambda: m.to_dense("nope")),
+        (ebf.OptionError, lambda: ebf.transform_inplace(np.zeros(4), True, "%")),
+        (ebf.ShapeError, lambda: ebf.as_finite_array([np.nan], "x")),
+        (ebf.ShapeError, lambda: ebf.subset_zeta(np.zeros(3))),
+        (ebf.ShapeError, lambda: ebf.subset_mobius_mul([1.0, 0.0])),
+        (ebf.ShapeError, lambda: ebf.bool_to_masks([True])),
+        (ebf.RandomStateError, lambda: ebf.check_rng(0)),
+        (ebf.RandomStateError, lambda: ebf.sample_focal_sets(m, 3, None)),
+        (ebf.ParameterError, lambda: ebf.check_count(-1, "K")),
+        (ebf.ParameterError, lambda: ebf.check_real("x", "alpha")),
+        (ebf.ParameterError, lambda: ebf.conflict(m, m, base=1)),
+    ]
+
+
+@pytest.mark.parametrize("case", range(len(_table_cases())))
+def test_the_errors_table_is_true(case):
+    """Each raiser named in the ebf.errors docstring raises its class (spot checks, one per claim)."""
+    cls, call = _table_cases()[case]
+    with pytest.raises(cls) as info:
+        call()
+    assert str(info.value)
+
+
+def test_the_errors_table_lists_every_class():
+    doc = ebf.errors.__doc__
+    for name in ebf.errors.__all__:
+        if name != "EBFError":
+            assert f":class:`{name}`" in doc and f"``{name}``" in doc, name
