@@ -118,7 +118,7 @@ def dense_zeros(n: int, exact: bool) -> np.ndarray:
 def _bits(v: np.ndarray) -> int:
     size = v.shape[0]
     n = size.bit_length() - 1
-    if size != 1 << n:
+    if size < 1 or size != 1 << n:
         raise ShapeError(f"a dense vector must have length 2^n, got {size}")
     return n
 

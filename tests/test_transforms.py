@@ -190,3 +190,10 @@ def test_from_dense_normalize_and_noise(m):
                 MassFunction.from_dense(m.frame, noisy)
     doubled = MassFunction.from_dense(m.frame, v * 2, normalize=True)
     assert doubled == m.normalize() if m.exact else doubled.isclose(m.normalize())
+
+
+def test_an_empty_vector_is_a_shape_error():
+    """Found by the fuzz suite: a length-0 vector raised a bare ValueError (negative shift count)."""
+    for fn in (ebf.subset_zeta, ebf.superset_mobius, ebf.subset_mobius_mul):
+        with pytest.raises(ebf.ShapeError, match="length 2\\^n"):
+            fn([])
