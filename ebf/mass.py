@@ -25,7 +25,7 @@ import numpy as np
 from .errors import (AccuracyError, DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError,
                      TotalConflictError)
 from .frame import Frame, SubsetLike, mask_dtype, popcount
-from .validation import as_masses, check_option, check_real
+from .validation import as_masses, check_count, check_option, check_real
 from . import transforms as T
 
 __all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame"]
@@ -252,6 +252,11 @@ class MassFunction(Mapping):
                     "unnormalized (if it came from a combination, the evidence is flatly contradictory)"
                 )
             masks, values = masks[start:], rest / nonempty_total
+            if not exact and values.size and not values.min() > 0:
+                # a mass far below the total (5e-324 next to 1) can underflow to 0 when divided:
+                # it is no longer a focal set (Eq. 2.5)
+                keep = values > 0
+                masks, values = masks[keep], values[keep]
         elif check_sum:
             total = _sum(values, exact)
             if (exact and total != 1) or (not exact and abs(total - 1.0) > SUM_TOL):
@@ -610,8 +615,28 @@ class MassFunction(Mapping):
     __hash__ = None  # type: ignore[assignment]
 
     def isclose(self, other: "MassFunction", atol: float = 1e-12) -> bool:
-        """True if both are on the same frame and every mass differs by at most ``atol``."""
+        """True if both are on the same frame and every mass differs by at most ``atol``.
+
+        Parameters
+        ----------
+        other : MassFunction
+            The mass function to compare with.
+        atol : float
+            Absolute tolerance (>= 0).
+
+        Returns
+        -------
+        bool
+
+        Raises
+        ------
+        FrameMismatchError
+            If the frames differ.
+        MassError
+            If ``other`` is not a MassFunction or ``atol`` is not a number >= 0.
+        """
         same_frame(self, other)
+        atol = check_real(atol, "atol", low=0.0, error=MassError)
         masks = np.union1d(self._masks, other._masks)
         return bool(np.all(np.abs(self.masses_at(masks).astype(float) - other.masses_at(masks).astype(float)) <= atol))
 
@@ -627,8 +652,23 @@ class MassFunction(Mapping):
         -------
         numpy.ndarray
             The masses, of the same shape (object dtype of Fractions for exact mass functions).
+
+        Raises
+        ------
+        SubsetError
+            If ``masks`` are not integers.
         """
-        masks = np.asarray(masks)
+        raw = np.asarray(masks) if isinstance(masks, np.ndarray) else np.asarray(masks, dtype=object)
+        if raw.dtype == object:
+            flat = raw.ravel().tolist()
+            if not all(isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)) for x in flat):
+                raise SubsetError("masses_at needs integer bitmasks")
+            masks = np.array(flat, dtype=mask_dtype(self._frame.n)).reshape(raw.shape) if self._frame.n <= 63 and \
+                all(0 <= x <= self._frame.full for x in flat) else raw
+        elif raw.dtype.kind not in "iu":
+            raise SubsetError(f"masses_at needs integer bitmasks, got dtype {raw.dtype}")
+        else:
+            masks = raw
         out = np.full(masks.shape, self._zero(), dtype=self._values.dtype)
         if self._masks.size and masks.size:
             i = np.searchsorted(self._masks, masks)
@@ -655,7 +695,26 @@ class MassFunction(Mapping):
 
     def to_exact(self, max_denominator: int | None = None) -> "MassFunction":
         """The same mass function with Fraction masses (each float converted exactly, or
-        to the nearest fraction with denominator <= ``max_denominator``); sums are re-checked."""
+        to the nearest fraction with denominator <= ``max_denominator``); sums are re-checked.
+
+        Parameters
+        ----------
+        max_denominator : int, optional
+            If given (>= 1), round each mass to the nearest fraction with at most this denominator
+            and renormalize.
+
+        Returns
+        -------
+        MassFunction
+            An exact mass function (``self`` if already exact).
+
+        Raises
+        ------
+        ParameterError
+            If ``max_denominator`` is not an integer >= 1.
+        """
+        if max_denominator is not None:
+            max_denominator = check_count(max_denominator, "max_denominator", minimum=1)
         if self._exact:
             return self
         vals = [Fraction(float(v)) for v in self._values]

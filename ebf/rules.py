@@ -552,7 +552,9 @@ def conflict_mass(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> fl
     >>> conflict_mass(MassFunction(F, {"a": 0.5, "ab": 0.5}), MassFunction(F, {"b": 0.5, "ab": 0.5}))
     0.25
     """
-    return conjunctive(m1, m2, *more)[0]
+    k = conjunctive(m1, m2, *more)[0]
+    # float K sums products of masses whose own sums are 1 ± a few ulp: keep it in [0, 1]
+    return k if isinstance(k, Fraction) else min(max(k, 0.0), 1.0)
 
 
 def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: float | None = None) -> float:

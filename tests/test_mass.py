@@ -325,3 +325,23 @@ def test_simple_weight_and_sequences_are_checked():
         MassFunction.from_possibility(F, 3)
     with pytest.raises(ebf.MassError, match="real numbers"):
         MassFunction.from_possibility(F, ["1", 1])
+
+
+def test_method_arguments_are_checked():
+    m = MassFunction(Frame("ab"), {"a": 0.5, "ab": 0.5})
+    assert m.masses_at([0, 1, 3]).tolist() == [0.0, 0.5, 0.5]
+    for bad in (["a"], [1.5], np.array([0.5]), [True]):
+        with pytest.raises(ebf.SubsetError, match="integer bitmasks"):
+            m.masses_at(bad)
+    with pytest.raises(ebf.MassError, match="atol"):
+        m.isclose(m, atol="x")
+    with pytest.raises(ebf.ParameterError, match="max_denominator"):
+        m.to_exact(max_denominator=0)
+    assert m.to_exact(max_denominator=4) == MassFunction(Frame("ab"), {"a": Fraction(1, 2), "ab": Fraction(1, 2)})
+
+
+def test_a_mass_that_underflows_when_normalized_is_dropped():
+    """Found by the fuzz suite: {a: 1, b: 1, ab: 5e-324} normalized kept {ab: 0.0} as a focal set."""
+    F = Frame("ab")
+    m = MassFunction.from_arrays(F, [1, 2, 3], [1.0, 1.0, 5e-324], normalize=True)
+    assert len(m) == 2 and np.all(m.masses > 0) and m == MassFunction(F, {"a": 0.5, "b": 0.5})

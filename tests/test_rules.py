@@ -504,3 +504,12 @@ def test_cautious_overflow_is_an_accuracy_error():
             rule(m1, m2)
     exact = ebf.cautious(m1.to_exact(), m2.to_exact())
     assert exact == R.cautious_by_simple_functions(m1.to_exact(), m2.to_exact())
+
+
+def test_float_conflict_mass_stays_in_the_unit_interval():
+    """Found by the fuzz suite: float K came out as 1 + 2 ulp (m2's masses sum to 1 + ulp)."""
+    F = Frame("abc")
+    m1 = MassFunction.from_arrays(F, [1, 7], [1.0, 1e-17])
+    m2 = MassFunction.from_arrays(F, [2, 4, 6], [0.0049751243781094535, 0.49751243781094534, 0.49751243781094534])
+    assert ebf.conjunctive(m1, m2)[0] > 1  # the rounding the clip guards against
+    assert ebf.conflict_mass(m1, m2) == 1.0

@@ -288,10 +288,12 @@ def test_mass_constructors_reject_invalid_input(data):
     if isinstance(junk, list):
         ok, err = call_rejecting(ebf.MassFunction, F, dict(zip([1, 2, 3], junk)))
         assert not ok
-        ok, err = call_rejecting(ebf.MassFunction.bayesian, F, (junk + [0.5, 0.5])[:2])
-        assert not ok
-        ok, err = call_rejecting(ebf.MassFunction.from_possibility, F, (junk + [1, 1])[:2])
-        assert not ok
+        two = (junk + [0.5, 0.5])[:2]
+        if any(not isinstance(x, float) or not math.isfinite(x) or x < 0 for x in two):  # still junk
+            ok, err = call_rejecting(ebf.MassFunction.bayesian, F, two)
+            assert not ok
+            ok, err = call_rejecting(ebf.MassFunction.from_possibility, F, two)
+            assert not ok
     ok, err = call_rejecting(ebf.MassFunction.simple, F, "a", data.draw(JUNK_SCALARS))
     assert not ok or err.is_simple
     bad_masks = data.draw(st.one_of(st.lists(st.one_of(st.integers(4, 10**30), st.integers(-10**30, -1), st.text(max_size=2),
@@ -450,3 +452,23 @@ def test_validation_checkers_return_or_raise_ebf_errors(x, n):
         elif fn is ebf.check_option:
             assert out in ("a", "b")
     assert ebf.check_rng(np.random.default_rng(n)) is not None
+
+
+@fuzz
+@given(st.data())
+def test_mass_function_methods_on_junk_arguments(data):
+    n = data.draw(st.integers(1, 4))
+    m = data.draw(float_masses(n, with_theta=data.draw(st.booleans())))
+    junk = data.draw(st.one_of(ANYTHING, st.integers(-3, 40)))
+    for call in (lambda: m[junk], lambda: m.bel(junk), lambda: m.pl(junk), lambda: m.q(junk), lambda: m.b(junk),
+                 lambda: m.w(junk), lambda: m.pl_by_bel(junk), lambda: m.to_dense(junk), lambda: m.masses_at(junk),
+                 lambda: m.isclose(m, atol=junk), lambda: m.isclose(junk), lambda: m.to_exact(junk),
+                 lambda: ebf.MassFunction.vacuous(junk), lambda: ebf.MassFunction.categorical(m.frame, junk),
+                 lambda: ebf.MassFunction.consonant(m.frame, {junk: 1.0} if isinstance(junk, (int, str)) else junk)):
+        ok, out = call_rejecting(call)
+        if ok:
+            assert_no_nan(out)
+            if isinstance(out, (float, Fraction)) and not isinstance(out, bool):
+                assert out >= 0
+    ok, out = call_rejecting(lambda: junk in m)
+    assert ok and isinstance(out, bool)
