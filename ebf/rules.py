@@ -610,20 +610,16 @@ def conflict(m1: MassFunction, m2: MassFunction, *more: MassFunction, base: floa
         else:  # log of numerator and denominator: exact 1 − K may be far below the float range
             rest = Fraction(1) - k
             value = math.log(rest.denominator) - math.log(rest.numerator)
-    elif _pair_cost(ms) <= MAX_FALLBACK_PAIRS:
-        masks, mant, ex = _wide_nonempty_fold(ms)
-        _, total, top = _wide_total(mant, ex)
-        log_rest = math.log(total) + top * math.log(2)  # log(1 − K)
-        if log_rest > math.log(0.5):  # small K: −log1p(−K) with K itself keeps its relative accuracy
-            value = -math.log1p(-float(conjunctive(*ms)[0]))
-        else:
-            value = -log_rest
     else:
-        joint = conjunctive(*ms)  # dense; raises AccuracyError if 1 − K sinks into its rounding noise
+        joint = conjunctive(*ms)  # raises AccuracyError if 1 − K sinks into the dense form's rounding noise
         k = float(joint[0])
-        if k < 0.5:
+        if k < 0.5:  # small K: −log1p(−K) keeps its relative accuracy
             value = -math.log1p(-k)
-        else:
+        elif _pair_cost(ms) <= MAX_FALLBACK_PAIRS:  # 1 − K as the non-empty total, without underflow
+            masks, mant, ex = _wide_nonempty_fold(ms)
+            _, total, top = _wide_total(mant, ex)
+            value = -(math.log(total) + top * math.log(2))
+        else:  # only the dense form is affordable; its non-empty total is >= DENSE_CONFLICT_LIMIT here
             nonempty = joint.masses[1:] if len(joint) and int(joint.masks[0]) == 0 else joint.masses
             value = -math.log(math.fsum(nonempty.tolist()))
     value = value + 0.0  # -0.0 -> 0.0
