@@ -448,13 +448,54 @@ class MassFunction(Mapping):
     # -- the classes of Sect. 2.1.5 ---------------------------------------
     @classmethod
     def vacuous(cls, frame: Frame | str | Iterable, exact: bool = True) -> "MassFunction":
-        """The vacuous mass function m(Θ) = 1, total ignorance (Eq. 2.20)."""
+        """The vacuous mass function m(Θ) = 1, total ignorance (Eq. 2.20).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        exact : bool
+            Fraction mass (default) or float.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        FrameError
+            If ``frame`` is not a frame.
+
+        Examples
+        --------
+        >>> MassFunction.vacuous("ab").is_vacuous
+        True
+        """
         frame = as_frame(frame)
         return cls(frame, {frame.full: Fraction(1) if exact else 1.0})
 
     @classmethod
     def categorical(cls, frame: Frame | str | Iterable, subset: SubsetLike, exact: bool = True) -> "MassFunction":
-        """The categorical mass function m(A) = 1 (Eq. 2.19); A must not be ∅."""
+        """The categorical mass function m(A) = 1 (Eq. 2.19); A must not be ∅.
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        subset : int, str or iterable of labels
+            The focal set A ≠ ∅.
+        exact : bool
+            Fraction mass (default) or float.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        SubsetError
+            If A is ∅ or cannot be read on the frame.
+        """
         frame = as_frame(frame)
         mask = frame.mask(subset)
         if mask == 0:
@@ -462,8 +503,34 @@ class MassFunction(Mapping):
         return cls(frame, {mask: Fraction(1) if exact else 1.0})
 
     @classmethod
-    def simple(cls, frame: Frame | str | Iterable, subset: SubsetLike, w) -> "MassFunction":
-        """The simple mass function A^w: m(A) = 1 − w, m(Θ) = w, A ⊂ Θ, 0 ≤ w ≤ 1 (Eq. 2.21–2.22)."""
+    def simple(cls, frame: Frame | str | Iterable, subset: SubsetLike, w: float | Fraction) -> "MassFunction":
+        """The simple mass function A^w: m(A) = 1 − w, m(Θ) = w, A ⊂ Θ, 0 ≤ w ≤ 1 (Eq. 2.21–2.22).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        subset : int, str or iterable of labels
+            The focal set A, a strict subset of Θ.
+        w : float or Fraction
+            The weight, in [0, 1] (a Fraction or int gives an exact mass function).
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        SubsetError
+            If A = Θ or cannot be read.
+        MassError
+            If ``w`` is not a real number in [0, 1].
+
+        Examples
+        --------
+        >>> MassFunction.simple("ab", "a", 0.25)["a"]
+        0.75
+        """
         frame = as_frame(frame)
         mask = frame.mask(subset)
         if mask == frame.full:
@@ -474,10 +541,31 @@ class MassFunction(Mapping):
         return cls(frame, {mask: 1 - w, frame.full: w})
 
     @classmethod
-    def bayesian(cls, frame: Frame | str | Iterable, probabilities, *, normalize: bool = False) -> "MassFunction":
+    def bayesian(cls, frame: Frame | str | Iterable, probabilities: Mapping | Iterable, *,
+                 normalize: bool = False) -> "MassFunction":
         """A Bayesian mass function (a probability function) from label -> probability (Eq. 2.27–2.29).
 
-        ``probabilities`` is a mapping label -> p or a sequence of p in frame order.
+        Its belief and plausibility coincide with the probability, bel = pl = P (Eq. 2.28).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        probabilities : mapping label -> p, or sequence of p in frame order
+            The probabilities of the elements.
+        normalize : bool
+            Divide by the total instead of requiring a sum of 1.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        MassError
+            Wrong number of entries, non-real, negative or NaN values, or a sum other than 1.
+        SubsetError
+            An unknown label.
         """
         frame = as_frame(frame)
         if isinstance(probabilities, Mapping):
@@ -495,20 +583,54 @@ class MassFunction(Mapping):
 
     @classmethod
     def consonant(cls, frame: Frame | str | Iterable, masses: Mapping[SubsetLike, Any], *, normalize: bool = False) -> "MassFunction":
-        """A consonant mass function: focal sets nested A₀ ⊂ A₁ ⊂ … (Eq. 2.24); checked."""
+        """A consonant mass function: focal sets nested A₀ ⊂ A₁ ⊂ … (Eq. 2.24); checked.
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        masses : mapping subset -> mass
+            As for the constructor.
+        normalize : bool
+            As for the constructor.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        MassError
+            If the focal sets are not nested (or the masses are invalid).
+        """
         m = cls(frame, masses, normalize=normalize)
         if not m.is_consonant:
             raise MassError("the focal sets are not nested (A0 ⊂ A1 ⊂ ...); a consonant mass function needs nested focal sets")
         return m
 
     @classmethod
-    def from_possibility(cls, frame: Frame | str | Iterable, possibility) -> "MassFunction":
+    def from_possibility(cls, frame: Frame | str | Iterable, possibility: Mapping | Iterable) -> "MassFunction":
         """The consonant mass function whose singleton plausibilities are π(x) (Eq. 2.24–2.26).
 
         With the distinct values π₁ > π₂ > … > π_k of π, the focal sets are the level sets
         A_j = {x : π(x) ≥ π_j} with m(A_j) = π_j − π_{j+1} (π_{k+1} = 0); if max π < 1 the rest,
-        1 − max π, goes to ∅ (unnormalized). ``possibility``: mapping label -> π(x) or a
-        sequence in frame order.
+        1 − max π, goes to ∅ (unnormalized).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        possibility : mapping label -> π(x), or sequence in frame order
+            Possibility degrees in [0, 1].
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        MassError
+            Wrong number of degrees, non-real values, or values outside [0, 1].
         """
         frame = as_frame(frame)
         if isinstance(possibility, Mapping):

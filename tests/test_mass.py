@@ -345,3 +345,14 @@ def test_a_mass_that_underflows_when_normalized_is_dropped():
     F = Frame("ab")
     m = MassFunction.from_arrays(F, [1, 2, 3], [1.0, 1.0, 5e-324], normalize=True)
     assert len(m) == 2 and np.all(m.masses > 0) and m == MassFunction(F, {"a": 0.5, "b": 0.5})
+
+
+@settings(max_examples=40)
+@given(mass_functions(exact=True))
+def test_belief_is_subadditive_eq_2_1(m):
+    """bel(A) + bel(Ā) ≤ 1 (Eq. 2.1), with equality for every A iff m is Bayesian (Eq. 2.28: bel = P)."""
+    F = m.frame
+    slack = [1 - m.bel(A) - m.bel(F.full ^ A) for A in range(F.full + 1)]
+    assert all(s >= 0 for s in slack)
+    if m.is_normalized:
+        assert all(s == 0 for s in slack) == m.is_bayesian

@@ -109,6 +109,11 @@ def test_rules_agree_with_their_exact_forms_at_numeric_extremes(data):
     k = data.draw(st.integers(2, 3))
     rule = data.draw(st.sampled_from(sorted(RULES)))
     ms = [data.draw(float_masses(n, with_theta=True if rule == "cautious" else None)) for _ in range(k)]
+    if rule == "cautious" and any(m.is_dogmatic for m in ms):  # m(Θ) = 5e-324 can vanish on normalization
+        for fn in RULES[rule]:
+            ok, err = call_rejecting(fn, *ms)
+            assert not ok and isinstance(err, ebf.DogmaticError)
+        return
     exact = [exact_copy(m) for m in ms]
     oracle_fn = RULES[rule][1] if len(RULES[rule]) > 1 else RULES[rule][0]
     flat = ebf.conjunctive_by_masses(*exact)[0] == 1
