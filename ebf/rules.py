@@ -25,7 +25,7 @@ import numpy as np
 
 from .errors import AccuracyError, MassError, ParameterError, TotalConflictError
 from .frame import mask_dtype, popcount
-from .mass import MassFunction, aggregate, same_frame, weights_to_commonalities
+from .mass import ZERO_TOL, MassFunction, aggregate, same_frame, weights_to_commonalities
 from .validation import check_option, check_real
 from . import transforms as T
 
@@ -911,6 +911,14 @@ def cautious_by_simple_functions(m1: MassFunction, m2: MassFunction, *more: Mass
         sm = np.array([A, full], dtype=mask_dtype(n))
         sv = np.array([one - wA, wA], dtype=object if exact else float)
         masks, vals = _pairwise(masks, vals, sm, sv, np.bitwise_and, n)
+    if not exact:
+        # generalized simple functions (w > 1) have negative "masses", so the float sums carry
+        # rounding noise of either sign: drop it as the dense forms do, refuse what is clearly negative
+        keep = np.abs(vals) > ZERO_TOL
+        masks, vals = masks[keep], vals[keep]
+        if np.any(vals < 0):
+            raise AccuracyError(f"float rounding left a negative mass ({vals.min():.3g}) in the cautious "
+                                "combination; combine exact inputs instead (m.to_exact())")
     return _result(ms, masks, vals, exact)
 
 

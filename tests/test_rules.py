@@ -513,3 +513,12 @@ def test_float_conflict_mass_stays_in_the_unit_interval():
     m2 = MassFunction.from_arrays(F, [2, 4, 6], [0.0049751243781094535, 0.49751243781094534, 0.49751243781094534])
     assert ebf.conjunctive(m1, m2)[0] > 1  # the rounding the clip guards against
     assert ebf.conflict_mass(m1, m2) == 1.0
+
+
+def test_cautious_by_simple_functions_leaves_no_negative_rounding_noise():
+    """Found by the fuzz suite: m ∧ m for m = {a: 1 − 2e-13, b: 1e-13, ab: 1e-13} kept m(∅) = −1.1e-16."""
+    F = Frame("ab")
+    m = MassFunction.from_arrays(F, [1, 2, 3], [1 - 2e-13, 1e-13, 1e-13])
+    for rule in (R.cautious_by_simple_functions, R.cautious_by_weights, ebf.cautious):
+        c = rule(m, m)
+        assert np.all(c.masses > 0) and c.isclose(m, atol=1e-12)
