@@ -904,6 +904,7 @@ def cautious_by_simple_functions(m1: MassFunction, m2: MassFunction, *more: Mass
     n, full = ms[0].frame.n, ms[0].frame.full
     one = Fraction(1) if exact else 1.0
     masks, vals = np.array([full], dtype=mask_dtype(n)), np.array([one], dtype=object if exact else float)
+    size, steps = 1.0, 0  # floats: Σ|products| bounds the cancellation among the signed "masses"
     for A in range(full):
         wA = min(w[A] for w in ws)
         if wA == 1:
@@ -911,6 +912,12 @@ def cautious_by_simple_functions(m1: MassFunction, m2: MassFunction, *more: Mass
         sm = np.array([A, full], dtype=mask_dtype(n))
         sv = np.array([one - wA, wA], dtype=object if exact else float)
         masks, vals = _pairwise(masks, vals, sm, sv, np.bitwise_and, n)
+        if not exact:
+            size, steps = size * (abs(1 - wA) + abs(wA)), steps + 1
+    if not exact and (steps + 1) * 2.0 ** -52 * size > 1e-10:
+        raise AccuracyError(f"the generalized simple functions' signed masses cancel (Σ|products| = {size:.3g}): "
+                            "float rounding would be visible in the result; use cautious_by_weights or exact "
+                            "inputs (m.to_exact())")
     if not exact:
         # generalized simple functions (w > 1) have negative "masses", so the float sums carry
         # rounding noise of either sign: drop it as the dense forms do, refuse what is clearly negative

@@ -522,3 +522,16 @@ def test_cautious_by_simple_functions_leaves_no_negative_rounding_noise():
     for rule in (R.cautious_by_simple_functions, R.cautious_by_weights, ebf.cautious):
         c = rule(m, m)
         assert np.all(c.masses > 0) and c.isclose(m, atol=1e-12)
+
+
+def test_cautious_by_simple_functions_refuses_visible_cancellation():
+    """Found by the fuzz suite: weights near 1e7 made the float definitional form lose 1.4e-9 of the
+    total mass (the sum of the result was 1 − 1.4e-9). The weights form stays accurate."""
+    F = Frame("abcd")
+    m1 = MassFunction.from_arrays(F, [1, 2, 3, 4, 15], [0.24999999375000015] * 4 + [2.4999999375000013e-08])
+    m2 = MassFunction.from_arrays(F, [1, 4, 15], [0.4999999750000013, 0.4999999750000013, 4.999999750000013e-08])
+    with pytest.raises(ebf.AccuracyError, match="cautious_by_weights"):
+        R.cautious_by_simple_functions(m1, m2)
+    exact = ebf.cautious(m1.to_exact(), m2.to_exact())
+    assert exact == R.cautious_by_simple_functions(m1.to_exact(), m2.to_exact())
+    assert ebf.cautious(m1, m2).isclose(exact.to_float(), atol=1e-13)
