@@ -29,11 +29,16 @@ import pytest
 
 import ebf
 from ebf import MassFunction
+from ebf.recognition import learning
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "tests" / "vectors"
-TOPICS = ("representations", "conversions", "rules", "conditioning", "conditional", "gbt", "decision", "uncertainty")
+TOPICS = ("representations", "conversions", "rules", "conditioning", "conditional", "gbt", "decision", "uncertainty",
+          "learning", "product")
 TOL = 1e-12
+#: looser tolerance where ebf's fast form is an LP or rounds: ebf.learning.mcd snaps its LP optimum to 12
+#: decimals (so equal possibility levels stay equal), which moves a mass by up to ~1e-12
+LOOSE = {"mcd": 1e-9, "mcd_approx": 1e-9, "belmax_ordered": 1e-9}
 
 
 def is_error(expected) -> bool:
@@ -127,6 +132,36 @@ def _likelihoods(case, exact):
     return [labelled(lik, exact) for lik in case["inputs"]["likelihoods"]]
 
 
+def _tokens_to_set(text: str) -> list[tuple[str, str]]:
+    """A joint subset of the product topic, "auav", as the list of pairs [("a", "u"), ("a", "v")]."""
+    return [(text[i], text[i + 1]) for i in range(0, len(text), 2)]
+
+
+def _joint(case, exact):
+    P = ebf.product_frame(*case["params"]["factors"])
+    return P, MassFunction(P, {frozenset(_tokens_to_set(k)): number(v, exact) for k, v in case["inputs"]["m"].items()})
+
+
+def _joint_result(m: MassFunction) -> dict:
+    return {"".join(x + y for (x, y) in m.frame.labels if m.frame.mask([(x, y)]) & A): v for A, v in m.to_dict().items()}
+
+
+def _marginalize(case, exact):
+    _, m = _joint(case, exact)
+    return mass_result(ebf.marginalize(m, case["params"]["axis"]))
+
+
+def _vacuous_extension(case, exact):
+    factors, axis = case["params"]["factors"], case["params"]["axis"]
+    P = ebf.product_frame(*factors)
+    m = mass(factors[axis], case["inputs"]["m"], exact)
+    return _joint_result(ebf.vacuous_extension(m, P, axis))
+
+
+def _counts(case) -> list[int]:
+    return [case["inputs"]["counts"][x] for x in case["frame"]]
+
+
 def _gbt_form(form):
     def run(case, exact):
         frame, p = case["frame"], case["params"]
@@ -162,6 +197,14 @@ OPERATIONS = {
     "aggregate_uncertainty": lambda c, x: ebf.aggregate_uncertainty(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
     "aggregate_uncertainty_distribution": lambda c, x: ebf.aggregate_uncertainty_distribution(mass(c["frame"], c["inputs"]["m"], x)),
     "pignistic_entropy": lambda c, x: ebf.pignistic_entropy(mass(c["frame"], c["inputs"]["m"], x), base=base_of(c["params"])),
+    "predict": lambda c, x: mass_result(ebf.filtering.exact_predict(mass(c["frame"], c["inputs"]["m"], x),
+                                                          {w: mass(c["frame"], o, x) for w, o in c["inputs"]["models"].items()})),
+    "marginalize": _marginalize,
+    "vacuous_extension": _vacuous_extension,
+    "idm": lambda c, x: mass_result(learning.idm(c["frame"], _counts(c), s=c["params"]["s"])),
+    "mcd": lambda c, x: mass_result(learning.mcd(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
+    "mcd_approx": lambda c, x: mass_result(learning.mcd_approx(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
+    "belmax_ordered": lambda c, x: mass_result(learning.belmax_ordered(c["frame"], _counts(c), alpha=c["params"]["alpha"])),
 }
 
 
@@ -175,37 +218,49 @@ PRODUCT_FORMS = {
 
 # -- comparison -----------------------------------------------------------------------------------------------------
 
-def close(got, expected: float) -> bool:
-    return abs(float(got) - expected) <= TOL * max(1.0, abs(expected))
+def close(got, expected: float, tol: float = TOL) -> bool:
+    return abs(float(got) - expected) <= tol * max(1.0, abs(expected))
 
 
-def assert_value(got, expected, exact: bool, where: str) -> None:
+def assert_value(got, expected, exact: bool, where: str, tol: float = TOL) -> None:
     if isinstance(expected, float):  # a float quantity: within 1e-12 on both paths
         assert isinstance(got, float), f"{where}: expected a float, got {got!r}"
-        assert close(got, expected), f"{where}: got {got!r}, expected {expected!r}"
+        assert close(got, expected, tol), f"{where}: got {got!r}, expected {expected!r}"
     elif exact:
         assert isinstance(got, Fraction), f"{where}: the exact path returned {type(got).__name__} {got!r}, not a Fraction"
         assert got == Fraction(expected), f"{where}: got {got}, expected {expected}"
     else:
-        assert close(got, float(Fraction(expected))), f"{where}: got {float(got)!r}, expected {expected} = {float(Fraction(expected))!r}"
+        assert close(got, float(Fraction(expected)), tol), f"{where}: got {float(got)!r}, expected {expected} = {float(Fraction(expected))!r}"
 
 
-def assert_matches(got, expected, exact: bool, what: str = "result") -> None:
+def assert_matches(got, expected, exact: bool, what: str = "result", tol: float = TOL) -> None:
     if isinstance(expected, dict):
         assert isinstance(got, dict), f"{what}: expected an object, got {got!r}"
         # listed keys must match; a key missing on one side means 0 (mass functions list focal sets only)
         for key in sorted(set(got) | set(expected)):
             want = expected.get(key, "0")
             have = got.get(key, Fraction(0) if exact else 0.0)
-            assert_value(have, want, exact, f"{what}[{key!r}]")
+            assert_value(have, want, exact, f"{what}[{key!r}]", tol)
     else:
-        assert_value(got, expected, exact, what)
+        assert_value(got, expected, exact, what, tol)
+
+
+#: open defects of ebf that these vectors expose (strict: the test fails once the defect is fixed, so the
+#: entry is removed then). Issue 11: ebf.conflict computes -ln(1 - K) from the float conflict K, which
+#: cancels near total conflict (1 - K = 1e-12: off by 9e-5 nats; 1 - K = 2e-6: off by 3e-12 relative).
+KNOWN_EBF_DEFECTS = {
+    ("rules/weight_of_conflict/061", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 1e-12, 3 elements)",
+    ("rules/weight_of_conflict/062", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 2e-6)",
+    ("rules/weight_of_conflict/063", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 1e-12, 12 elements)",
+}
 
 
 @pytest.mark.parametrize("arithmetic", ["float", "exact"])
 @pytest.mark.parametrize("case", CASES, ids=[c["id"] for c in CASES])
-def test_vector(case, arithmetic):
+def test_vector(case, arithmetic, request):
     exact = arithmetic == "exact"
+    if (case["id"], arithmetic) in KNOWN_EBF_DEFECTS:
+        request.applymarker(pytest.mark.xfail(reason=KNOWN_EBF_DEFECTS[case["id"], arithmetic], strict=True))
     runs = [("public", OPERATIONS[case["operation"]])]
     if case["operation"] in PRODUCT_FORMS:
         runs.append(("product form", PRODUCT_FORMS[case["operation"]]))
@@ -215,7 +270,9 @@ def test_vector(case, arithmetic):
             with pytest.raises(getattr(ebf, expected["error"])):
                 run(case, exact)
         else:
-            assert_matches(run(case, exact), expected, exact, what=name)
+            op = case["operation"]
+            # the learned mass functions of MCD, MCD* and BelMax* are float results on both paths
+            assert_matches(run(case, exact), expected, exact and op not in LOOSE, what=name, tol=LOOSE.get(op, TOL))
 
 
 # -- the files themselves ---------------------------------------------------------------------------------------------
@@ -236,10 +293,22 @@ def test_file_format(topic):
     for case in doc["cases"]:
         assert set(case) == {"id", "operation", "frame", "inputs", "params", "expected"}, case["id"]
         frame = case["frame"]
-        assert 1 <= len(frame) <= 6 and frame == "abcdef"[:len(frame)], case["id"]
         topic_, op, num = case["id"].split("/")
         assert topic_ == topic and op == case["operation"] and len(num) == 3 and num.isdigit()
+        if topic == "product":  # a joint frame of two-character tokens "xy", row-major; see the README
+            f1, f2 = case["params"]["factors"]
+            tokens = [x + y for x in f1 for y in f2]
+            assert f1 == "abcdef"[:len(f1)] and f2 == "uvwxyz"[:len(f2)] and frame == "".join(tokens), case["id"]
+            joint = case["inputs"]["m"] if op == "marginalize" else case["expected"]
+            for key in joint:
+                pairs = [key[i:i + 2] for i in range(0, len(key), 2)]
+                assert len(key) % 2 == 0 and pairs == [t for t in tokens if t in pairs], (case["id"], key)
+            continue
+        assert (1 <= len(frame) <= 6 or 10 <= len(frame) <= 12) and frame == "abcdefghijkl"[:len(frame)], case["id"]
         for name, value in case["inputs"].items():
+            if name == "counts":
+                assert list(value) == list(frame) and all(isinstance(k, int) and k >= 0 for k in value.values()), case["id"]
+                continue
             objs = value if isinstance(value, list) else list(value.values()) if name == "models" else [value]
             for obj in objs:
                 for key, text in obj.items():
@@ -273,7 +342,8 @@ def test_representation_objects_cover_every_subset():
 
 def test_vectors_cover_the_required_ground():
     """Frames of 1-6 elements, the special classes of input, and error cases in the rules."""
-    assert {len(c["frame"]) for c in CASES} == set(range(1, 7))
+    assert {len(c["frame"]) for c in CASES if not c["id"].startswith("product/")} == set(range(1, 7)) | {10, 11, 12}
+    assert {tuple(map(len, c["params"]["factors"])) for c in DOCS["product"]["cases"]} >= {(1, 2), (2, 3), (3, 3)}
     ms = [MassFunction(c["frame"], {k: Fraction(v) for k, v in c["inputs"]["m"].items()})
           for c in DOCS["representations"]["cases"]]
     assert any(not m.is_normalized for m in ms) and any(m.is_dogmatic for m in ms)
@@ -377,6 +447,35 @@ def test_adapter_example_passes_everything_it_implements(capsys):
     assert set(results) == set(TOPICS) and sum(c["failed"] for c in results.values()) == 0
     passed_ops = {k[len("passed:"):] for c in results.values() for k in c if k.startswith("passed:")}
     assert passed_ops == set(example.ADAPTERS), f"implemented but never exercised: {set(example.ADAPTERS) - passed_ops}"
+    # every operation family of the vectors is covered: nothing is skipped
+    assert passed_ops == {c["operation"] for c in CASES} and all(c["skipped"] == 0 for c in results.values())
+
+
+def _example_module():
+    spec = importlib.util.spec_from_file_location("check_against_vectors", ROOT / "examples" / "check_against_vectors.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    return example
+
+
+@pytest.mark.parametrize("bad", ["1e-10000000", "0.5", "1/0", "+1/2", " 1/2", "nan", "1/-3", "9" * 401, 0.5, None])
+def test_adapter_example_refuses_malformed_values_quickly(tmp_path, capsys, bad):
+    """A downloaded vector file with a value that is not 'p/q' (e.g. "1e-10000000", which Fraction() would
+    expand into a ten-million-digit integer) stops the example checker at once with a clear message."""
+    import time
+
+    example = _example_module()
+    case = {"id": "rules/dempster/001", "operation": "dempster", "frame": "ab", "params": {},
+            "inputs": {"m1": {"a": bad, "ab": "1/2"}, "m2": {"b": "1"}}, "expected": {"a": "1"}}
+    doc = {"format": "ebf-vectors/1", "topic": "rules", "description": "x", "generator": "x", "seed": 0, "cases": [case]}
+    (tmp_path / "rules.json").write_text(json.dumps(doc), encoding="utf-8")
+    t0 = time.perf_counter()
+    assert example.main([str(tmp_path)]) == 2
+    assert time.perf_counter() - t0 < 1.0
+    assert "not an exact rational" in capsys.readouterr().err
+    with pytest.raises(example.VectorFormatError):
+        example.rational(bad)
+    assert example.rational("-3/7") == Fraction(-3, 7) and example.rational("12") == 12
 
 
 # -- the README stays true to the files ---------------------------------------------------------------------------------------
