@@ -148,8 +148,8 @@ def _wide_total(mant: np.ndarray, ex: np.ndarray) -> tuple[np.ndarray, float, in
 
 #: below this 1 − K, dense (float) Dempster and conjunctive fall back to the pairwise form (see ``dempster``)
 DENSE_CONFLICT_LIMIT = 1e-3
-#: per-entry rounding noise of a dense float transform, relative to 2^n (a crude bound, n·2^n·u)
-T_NOISE = 64 * 2.0 ** -52
+#: dempster_by_commonalities refuses (AccuracyError) when its estimated relative error exceeds this
+DENSE_REL_ACCURACY = 1e-6
 #: the largest pairwise fallback (pairs of focal sets, ~40 bytes each in temporaries)
 MAX_FALLBACK_PAIRS = 20_000_000
 
@@ -188,7 +188,7 @@ def _dense_product(ms, representation: str) -> np.ndarray:
     return prod
 
 
-def _from_dense(ms, vector, exact, normalize=False) -> MassFunction:
+def _from_dense(ms, vector, exact, normalize=False, atol: float = ZERO_TOL) -> MassFunction:
     """The result of a dense rule from its mass vector, which was computed here and is handed over.
 
     Same checks and result as ``MassFunction.from_dense`` (masses sum to 1 unless ``normalize``),
@@ -202,7 +202,8 @@ def _from_dense(ms, vector, exact, normalize=False) -> MassFunction:
         raise AccuracyError("the dense float computation overflowed (a NaN or inf appeared in the result's "
                             "mass vector); combine exact inputs instead (m.to_exact())")
     try:
-        return MassFunction._from_dense_m(ms[0].frame, vector, exact, normalize=normalize, check_sum=not normalize)
+        return MassFunction._from_dense_m(ms[0].frame, vector, exact, normalize=normalize, check_sum=not normalize,
+                                          atol=atol)
     except TotalConflictError:
         raise
     except MassError as err:
@@ -252,9 +253,12 @@ def conjunctive_by_masses(m1: MassFunction, m2: MassFunction, *more: MassFunctio
 def conjunctive_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> MassFunction:
     """Conjunctive rule as a product of commonalities, q(A) = q1(A) q2(A) (Eq. 2.40).
 
-    Dense: O(k·n·2^n) for k inputs on a frame of n elements. The transform back to masses (Eq. 2.18)
-    has an absolute rounding error of about n·2^n ulp, so for float inputs whose non-empty masses are
-    at that level it refuses instead of reporting a flat contradiction the inputs do not have.
+    Dense: O(k·n·2^n) for k inputs on a frame of n elements. Float masses below the rounding error of
+    the transform back to m (Eq. 2.18) are dropped: ``ZERO_TOL`` = 1e-12, or (n + 1) ulp of
+    Σ_{B ≠ ∅} |q(B)| where that is smaller — under near-total conflict the non-empty masses come from
+    small commonalities and are accurate far below 1e-12, so they are kept and normalizing the result
+    stays accurate. If nothing non-empty is left for inputs that are not flatly contradictory, it
+    refuses rather than report a contradiction they do not have.
 
     Parameters
     ----------
@@ -280,14 +284,20 @@ def conjunctive_by_commonalities(m1: MassFunction, m2: MassFunction, *more: Mass
     """
     ms, exact = _common((m1, m2) + more)
     q = _dense_product(ms, "q")
-    m = _superset_mobius(q)
-    kept = 0.0 if exact else float(m[1:].sum())
-    result = _from_dense(ms, m, exact)
-    if not exact and (kept <= T_NOISE * (1 << ms[0].frame.n) or not np.any(result.masks != 0)) and not _flatly_contradictory(ms):
-        # the non-empty masses are at the level of the transform's rounding noise (or were all dropped
-        # as such): the result would claim a flat contradiction the inputs do not have
-        raise _dense_accuracy_error(kept, "the conjunctive rule")
+    # float entries below the transform's rounding error are dropped: ZERO_TOL, or less where the
+    # non-empty commonalities are small (near-total conflict), so that the small non-empty masses
+    # survive and normalizing the result stays accurate
+    atol = ZERO_TOL if exact else min(ZERO_TOL, _dense_noise(q, ms[0].frame.n))
+    result = _from_dense(ms, _superset_mobius(q), exact, atol=atol)
+    if not exact and not np.any(result.masks != 0) and not _flatly_contradictory(ms):
+        # nothing non-empty is left although the inputs are not flatly contradictory
+        raise _dense_accuracy_error(0.0, "the conjunctive rule")
     return result
+
+
+def _dense_noise(q: np.ndarray, n: int) -> float:
+    """Rounding error of sums over the non-empty commonalities, (n + 1) ulp of Σ_{B ≠ ∅} |q(B)|."""
+    return (n + 1) * 2.0 ** -52 * float(np.abs(q[1:]).sum())
 
 
 def _dense_accuracy_error(kept: float, what: str) -> AccuracyError:
@@ -340,7 +350,9 @@ def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> Mass
     ms, exact = _common(ms)
     if not _dense_is_cheaper(ms):
         return conjunctive_by_masses(*ms)
-    m = _superset_mobius(_dense_product(ms, "q"))
+    q = _dense_product(ms, "q")
+    atol = ZERO_TOL if exact else min(ZERO_TOL, _dense_noise(q, ms[0].frame.n))
+    m = _superset_mobius(q)
     if not exact:
         # as in dempster(): near-total conflict sinks the non-empty masses into the transform's
         # rounding noise, and normalizing the result would then be wrong or claim flat contradiction
@@ -349,7 +361,7 @@ def conjunctive(m1: MassFunction, m2: MassFunction, *more: MassFunction) -> Mass
             if _pair_cost(ms) <= MAX_FALLBACK_PAIRS:
                 return conjunctive_by_masses(*ms)
             raise _dense_accuracy_error(kept, "the conjunctive rule")
-    return _from_dense(ms, m, exact)
+    return _from_dense(ms, m, exact, atol=atol)
 
 
 # -- Dempster's rule (2.30–2.32, 2.36–2.38) -----------------------------------------------------
@@ -432,8 +444,9 @@ def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFun
     TotalConflictError
         If the inputs are flatly contradictory (K = 1).
     AccuracyError
-        (float inputs) If η⁻¹ = 1 − K is at the level of the alternating sum's rounding noise
-        although K < 1; use :func:`dempster_by_masses` or exact inputs.
+        (float inputs) If η⁻¹ = 1 − K is so small that the alternating sum's rounding error,
+        (n + 1) ulp of Σ_{B ≠ ∅} |q(B)|, would exceed ``DENSE_REL_ACCURACY`` = 1e-6 of it although
+        K < 1; use :func:`dempster_by_masses` or exact inputs.
     FrameTooLargeError
         If the frame is too large for dense vectors.
     """
@@ -442,7 +455,9 @@ def dempster_by_commonalities(m1: MassFunction, m2: MassFunction, *more: MassFun
     sign = np.where(popcount(np.arange(q.size)) % 2 == 1, 1, -1)
     sign[0] = 0
     inv_eta = (q * sign.astype(object if exact else float)).sum()
-    if inv_eta == 0 or (not exact and inv_eta <= T_NOISE * q.size):
+    # η⁻¹ = Σ ±q(B) over B ≠ ∅ carries a rounding error of about (n + 1) ulp of Σ|q(B)|: refuse when that
+    # would exceed DENSE_REL_ACCURACY of η⁻¹ itself (the result's relative error)
+    if inv_eta == 0 or (not exact and inv_eta <= _dense_noise(q, ms[0].frame.n) / DENSE_REL_ACCURACY):
         if exact or _flatly_contradictory(ms):
             raise _total_conflict()
         raise _dense_accuracy_error(float(inv_eta), "Dempster's rule")

@@ -445,15 +445,21 @@ def test_dense_conjunctive_keeps_the_non_empty_masses(eps):
     assert ebf.dempster(*ms).isclose(oracle, atol=1e-12)
 
 
-def test_dense_conjunctive_refuses_rather_than_claiming_flat_contradiction(monkeypatch):
-    ms = _three_sources_near_total_conflict(5e-13)
-    with pytest.raises(ebf.AccuracyError, match="not flatly contradictory"):
-        R.conjunctive_by_commonalities(*ms)
-    with pytest.raises(ebf.AccuracyError, match="conjunctive_by_masses"):
-        R.dempster_by_commonalities(*ms)
+@pytest.mark.parametrize("eps", [8.5e-12, 5e-13, 5e-17, 1e-300])
+def test_the_commonality_forms_keep_small_non_empty_masses(eps):
+    """Before: the commonality form dropped every non-empty mass below 1e-12 (and normalizing a partial
+    survivor set was off by 0.9); under near-total conflict those masses come from small commonalities
+    and are accurate far below 1e-12, so they are kept."""
+    ms = _three_sources_near_total_conflict(eps)
+    oracle = ebf.dempster_by_masses(*[m.to_exact() for m in ms]).to_float()
+    assert R.conjunctive_by_commonalities(*ms).normalize().isclose(oracle, atol=1e-12)
+    assert R.dempster_by_commonalities(*ms).isclose(oracle, atol=1e-12)
+
+
+def test_public_conjunctive_refuses_when_the_pairwise_fallback_is_too_large(monkeypatch):
     monkeypatch.setattr(ebf.rules, "MAX_FALLBACK_PAIRS", 0)
     with pytest.raises(ebf.AccuracyError, match="to_exact"):
-        ebf.conjunctive(*ms)
+        ebf.conjunctive(*_three_sources_near_total_conflict(5e-13))
 
 
 def test_dense_flat_contradiction_is_still_exact():

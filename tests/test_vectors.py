@@ -246,13 +246,9 @@ def assert_matches(got, expected, exact: bool, what: str = "result", tol: float 
 
 
 #: open defects of ebf that these vectors expose (strict: the test fails once the defect is fixed, so the
-#: entry is removed then). Issue 11: ebf.conflict computes -ln(1 - K) from the float conflict K, which
-#: cancels near total conflict (1 - K = 1e-12: off by 9e-5 nats; 1 - K = 2e-6: off by 3e-12 relative).
-KNOWN_EBF_DEFECTS = {
-    ("rules/weight_of_conflict/061", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 1e-12, 3 elements)",
-    ("rules/weight_of_conflict/062", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 2e-6)",
-    ("rules/weight_of_conflict/063", "float"): "issue 11: ebf.conflict near total conflict (1 - K = 1e-12, 12 elements)",
-}
+#: entry is removed then). The three issue-11 entries for ebf.conflict near total conflict (1 - K = 1e-12
+#: and 2e-6) are fixed: conflict() sums the non-empty products instead of taking 1 - K.
+KNOWN_EBF_DEFECTS: dict = {}
 
 
 @pytest.mark.parametrize("arithmetic", ["float", "exact"])
