@@ -142,11 +142,11 @@ def test_vacuous_prior_and_views():
 def test_bad_input_messages():
     with pytest.raises(ebf.MassError, match="sum to 1"):
         ebf.slam.check_cells([[0.5, 0.5, 0.5, 0.0]])
-    with pytest.raises(ebf.MassError, match="length 4"):
+    with pytest.raises(ebf.ShapeError, match="length 4"):
         ebf.slam.check_cells(np.zeros((2, 3)))
-    with pytest.raises(ebf.EBFError, match="unknown combination rule"):
+    with pytest.raises(ebf.OptionError, match="unknown rule='average'"):
         ebf.slam.combine_cells(ebf.slam.vacuous_map(1), ebf.slam.vacuous_map(1), "average")
-    with pytest.raises(ebf.EBFError, match="shape"):
+    with pytest.raises(ebf.ShapeError, match="shape"):
         ebf.slam.GridSpec((0, 3), 0.1)
 
 
@@ -172,3 +172,116 @@ def test_repeated_updates_stay_normalized_and_conjunctive_matches_dempster():
         assert abs(d.sum() - 1) < 1e-13
     assert 0 < c[0, 1:].sum() < 1e-30 and 1 - c[0, ebf.slam.EMPTY] < 1e-15   # 1 − m(∅) is all rounding, the masses are not
     np.testing.assert_allclose(ebf.slam.normalized_cells(c), d, rtol=1e-10, atol=0)
+
+
+# -- issue 11: no silent wrong answer from bad cells --------------------------------------------------
+
+BAD_CELLS = {
+    "NaN": [[0.0, np.nan, 0.5, 0.5]],
+    "sum 2": [[0.0, 1.0, 0.5, 0.5]],
+    "negative": [[0.0, -0.5, 0.5, 1.0]],
+    "inf": [[0.0, np.inf, 0.0, 0.0]],
+}
+
+
+@pytest.mark.parametrize("kind", sorted(BAD_CELLS))
+@pytest.mark.parametrize("rule", ebf.slam.RULES)
+def test_combine_cells_refuses_invalid_cells(kind, rule):
+    """Issue 11: combine_cells accepted NaN cells and cells summing to 2 (check_cells was not called)."""
+    bad, good = np.array(BAD_CELLS[kind]), ebf.slam.vacuous_map(1)
+    for args in ((bad, good), (good, bad)):
+        with pytest.raises(ebf.MassError):
+            ebf.slam.combine_cells(*args, rule)
+        with pytest.raises(ebf.MassError):
+            ebf.slam.combine_channels(tuple(args[0].T), tuple(args[1].T), rule)
+
+
+@pytest.mark.parametrize("fn", [ebf.slam.normalized_cells, ebf.slam.pignistic_occupancy, ebf.slam.pignistic_cells,
+                                ebf.slam.plausibility_cells, ebf.slam.map_to_rgb])
+def test_views_refuse_invalid_cells(fn):
+    for bad in BAD_CELLS.values():
+        with pytest.raises(ebf.MassError):
+            fn(np.array(bad))
+    with pytest.raises(ebf.ShapeError):
+        fn(np.array([["a", "b", "c", "d"]]))
+    with pytest.raises(ebf.MassError):
+        ebf.slam.normalize_channels(tuple(np.array(BAD_CELLS["sum 2"]).T), "vacuous")
+
+
+def test_options_and_shapes_are_named_errors():
+    m = ebf.slam.vacuous_map(2)
+    with pytest.raises(ebf.OptionError):
+        ebf.slam.normalized_cells(m, "ignore")
+    with pytest.raises(ebf.OptionError):
+        ebf.slam.combine_channels(tuple(m.T), tuple(m.T), "mean")
+    with pytest.raises(ebf.ShapeError, match="broadcast"):
+        ebf.slam.combine_cells(ebf.slam.vacuous_map(3), m)
+    with pytest.raises(ebf.ShapeError):
+        ebf.slam.combine_cells(m > 0, m)                      # booleans are not masses
+    with pytest.raises(ebf.FrameMismatchError):
+        ebf.slam.cell_from_mass_function(ebf.MassFunction.vacuous(ebf.Frame("ab")))
+    with pytest.raises(ebf.MassError, match="normalized"):
+        ebf.slam.combine_cells([[0.2, 0.3, 0.1, 0.4]], m[:1], "dubois_prade")   # was silently Yager's rule
+
+
+def test_dempster_on_underflowing_products_is_not_a_total_conflict():
+    """Inputs whose m(∅) is within rounding of 1: the conjunctive products underflow to 0, which read
+    as total conflict; Dempster's rule equals the rule on the normalized inputs, (0, 1, 0, 0) here."""
+    a = np.array([[1.0, 1e-200, 0.0, 0.0]])          # sums to 1 in floating point; normalized: m(o) = 1
+    b = np.array([[1.0, 0.0, 0.0, 1e-200]])          # normalized: vacuous
+    np.testing.assert_array_equal(ebf.slam.dempster_cells(a, b), [[0.0, 1.0, 0.0, 0.0]])
+    np.testing.assert_array_equal(ebf.slam.dempster_cells(a, b, "vacuous"), [[0.0, 1.0, 0.0, 0.0]])
+    # subnormal 1 − m(∅): normalized by division, not reported as total conflict
+    c = np.array([[1.0, 3e-310, 1e-310, 0.0]])
+    np.testing.assert_allclose(ebf.slam.normalized_cells(c, "raise"), [[0.0, 0.75, 0.25, 0.0]], rtol=1e-9)
+    # a real total conflict still is one
+    with pytest.raises(ebf.TotalConflictError):
+        ebf.slam.dempster_cells([[0, 1.0, 0, 0]], [[0, 0, 1.0, 0]])
+
+
+def test_cautious_weight_overflow_is_an_accuracy_error():
+    tiny = np.array([[0.0, 0.5, 0.5 - 1e-320, 1e-320]])     # w(∅) = q(o) q(¬o) / m(Θ) overflows
+    with pytest.raises(ebf.AccuracyError):
+        ebf.slam.cautious_cells(tiny, tiny)
+
+
+def test_channel_checks_on_columns_of_one_array_and_on_separate_arrays_agree():
+    """The channel check has a fast path for the columns of one (..., 4) array (the SLAM filter's
+    layout) and a general one; both accept the same valid cells and refuse the same invalid ones."""
+    rng = np.random.default_rng(11)
+    good = random_cells(rng, 50)
+    for m in [good] + [np.vstack([good, bad]) for bad in BAD_CELLS.values()]:
+        views = tuple(m[:, i] for i in range(4))                  # columns of one array: fast path
+        copies = tuple(np.ascontiguousarray(c) for c in views)     # separate arrays: general path
+        outcomes = []
+        for chan in (views, copies):
+            try:
+                outcomes.append(np.stack(ebf.slam.normalize_channels(chan, "vacuous"), -1))
+            except ebf.EBFError as err:
+                outcomes.append(type(err))
+        if isinstance(outcomes[0], type):
+            assert outcomes[0] is outcomes[1] is ebf.MassError
+        else:
+            np.testing.assert_array_equal(outcomes[0], outcomes[1])
+    # a reversed or shifted set of columns is not mistaken for the (..., 4) layout
+    m = np.vstack([good, BAD_CELLS["negative"]])
+    with pytest.raises(ebf.MassError):
+        ebf.slam.combine_channels(tuple(m[:, i] for i in (3, 2, 1, 0)), tuple(good[:1].T), "conjunctive")
+
+
+def test_trusted_channels_skip_the_check_and_give_the_same_result():
+    """check=False is for maps the caller built itself: same result on valid cells, no check."""
+    rng = np.random.default_rng(12)
+    a, b = random_cells(rng, 40), random_cells(rng, 40)
+    ca, cb = tuple(a.T), tuple(b.T)
+    for rule in ("conjunctive", "dempster", "cautious"):
+        want = np.stack(ebf.slam.combine_channels(ca, cb, rule), -1)
+        for check in ((False, True), (True, False), False):
+            np.testing.assert_array_equal(np.stack(ebf.slam.combine_channels(ca, cb, rule, check=check), -1), want)
+    np.testing.assert_array_equal(np.stack(ebf.slam.normalize_channels(ca, "vacuous", check=False), -1),
+                                  ebf.slam.normalized_cells(a))
+    bad = tuple(np.array(BAD_CELLS["sum 2"]).T)
+    with pytest.raises(ebf.MassError):                      # the checked side is still checked
+        ebf.slam.combine_channels(tuple(x[:1] for x in ca), bad, "conjunctive", check=(False, True))
+    with pytest.raises(ebf.ShapeError):
+        ebf.slam.combine_channels(ca, tuple(x[:3] for x in cb), "conjunctive", check=False)

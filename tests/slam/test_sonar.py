@@ -102,6 +102,28 @@ def test_inverse_model_against_the_gbt(seed):
         np.testing.assert_allclose(fast.sum(-1), 1, atol=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_arc_cause_prior_against_the_gbt(seed):
+    # the arc prior π_c / max(1, Σ l_c) is the thesis' construction with a smaller prior: oracle and kernel agree
+    rng = np.random.default_rng(seed)
+    arc = ebf.slam.SonarModel(sigma_z=0.5, eps_r=0.2, z_max=8.0, pi_c=0.4, cause_prior="arc")
+    mu = np.sort(rng.uniform(2.0, 3.0, 8))           # many cells at about the same distance: a wide arc
+    z = float(rng.uniform(2.2, 2.8))
+    fast = ebf.slam.inverse_model(np.array(z), mu, arc)
+    np.testing.assert_allclose(fast, ebf.slam.inverse_model_by_gbt(z, mu, arc), atol=1e-12)
+    thesis = ebf.slam.inverse_model(np.array(z), mu, MODEL)
+    n_z = ebf.slam.cause_plausibility(z, mu, arc.sigma_z).sum()
+    assert n_z > 1
+    # less occupancy on every cell of the arc, and the total occupancy on it stays near the thesis' one cell's worth
+    assert np.all(fast[:, ebf.slam.OCC] < thesis[:, ebf.slam.OCC])
+    assert fast[:, ebf.slam.OCC].sum() < 2 * thesis[:, ebf.slam.OCC].max()
+    # one cell only (a narrow cone): the two priors coincide
+    one = np.array([z])
+    np.testing.assert_allclose(ebf.slam.inverse_model(np.array(z), one, arc), ebf.slam.inverse_model(np.array(z), one, MODEL))
+    with pytest.raises(ebf.OptionError, match="cause_prior"):
+        ebf.slam.SonarModel(cause_prior="uniform")
+
+
 def test_inverse_model_padding_and_impossible_readings():
     mu = np.array([[1.0, 2.0, 3.0], [1.0, 2.0, 3.0]])
     valid = np.array([[True, True, False], [True, True, True]])
@@ -170,3 +192,24 @@ def test_sonar_cones_against_a_direct_scan_of_the_grid(shape, res, z_max):
     _direct_scan_check(grid, model, poses, mounts, short, max_range=cut)
     with pytest.raises(ebf.EBFError, match="overlap"):
         ebf.slam.sonar_cones(poses, [0.0, 0.3], grid, model)
+
+
+def test_inverse_model_is_accurate_when_every_cause_is_unlikely():
+    # regressions found by the fuzz suite: 1 − Π(1 − l_c) lost its digits by cancellation when every l_c was
+    # tiny (m(Θ) fell below ε_r, pl(C = {i}) above 1); subnormal l_c gave NaN; the oracle raised
+    m = ebf.slam.SonarModel(sigma_z=0.08872421094318368, eps_r=0.0940772518713851, z_max=8.0, pi_c=0.3000090726268005)
+    mu = np.array([4.24997219, 5.98575532])
+    fast = ebf.slam.inverse_model(np.array(3.528968239456317), mu, m)
+    assert np.all(fast[:, ebf.slam.THETA] >= m.eps_r - 1e-12)
+    np.testing.assert_allclose(fast, ebf.slam.inverse_model_by_gbt(3.528968239456317, mu, m), atol=1e-9)
+    arc = ebf.slam.SonarModel(sigma_z=0.3103459691830323, eps_r=0.0035459143015831307, z_max=8.0, pi_c=0.6479184451578237,
+                              cause_prior="arc")
+    mu = np.array([6.42867961, 6.47349787, 6.58637451])
+    np.testing.assert_allclose(ebf.slam.inverse_model(np.array(3.775277754870322), mu, arc),
+                               ebf.slam.inverse_model_by_gbt(3.775277754870322, mu, arc), atol=1e-9)
+    far = ebf.slam.SonarModel(sigma_z=0.13465541302433118, eps_r=0.0, z_max=8.0, pi_c=0.34)
+    mu = np.array([5.09090877, 5.82380574, 7.15788295])
+    out = ebf.slam.inverse_model(np.array(0.0), mu, far)
+    assert not np.isnan(out).any()
+    np.testing.assert_array_equal(out, ebf.slam.inverse_model_by_gbt(0.0, mu, far))
+    np.testing.assert_array_equal(out[:, ebf.slam.THETA], 1.0)
