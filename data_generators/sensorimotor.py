@@ -29,16 +29,22 @@ The filter energies are averaged over 4 × 4 pixel blocks first, so a patch desc
 block values (summed-area table on the block grid).
 
 Everything is determined by the seed. ``python -m data_generators.sensorimotor --out data.npz``
-writes a data set; :func:`generate` returns it as a dict of arrays (the same keys as the file).
+writes a data set; :func:`generate` returns it as an :class:`ebf.recognition.RecognitionData` (the
+typed record that :func:`ebf.recognition.evaluate` reads; the file holds its fields).
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import fields
 
 import numpy as np
 from scipy import ndimage
+
+from ebf.errors import EBFError, OptionError, ShapeError, SubsetError
+from ebf.recognition.active import RecognitionData
+from ebf.validation import as_finite_array, check_count, check_rng
 
 __all__ = ["CLASS_NAMES", "render_image", "filter_bank", "descriptors_at", "generate", "load", "save"]
 
@@ -88,7 +94,7 @@ def _texture(kind: str, theta: float, freq: float, X: np.ndarray, Y: np.ndarray,
         return np.clip(n / (n.std() + 1e-12) * 0.6, -1, 1)
     if kind == "flat":
         return np.full(X.shape, rng.choice([-0.8, 0.8]))
-    raise ValueError(f"unknown texture {kind!r}")
+    raise OptionError(f"unknown texture {kind!r}")
 
 
 def _shape_mask(shape: str, X, Y, cx, cy, w, h) -> np.ndarray:
@@ -103,13 +109,37 @@ def _shape_mask(shape: str, X, Y, cx, cy, w, h) -> np.ndarray:
         outer = np.maximum(np.abs(X - cx) - w / 2, np.abs(Y - cy) - h / 2)
         inner = np.maximum(np.abs(X - cx) - w / 2 + 18, np.abs(Y - cy) - h / 2 + 18)
         return np.clip(-outer / 2, 0, 1) * np.clip(inner / 2, 0, 1)
-    raise ValueError(f"unknown shape {shape!r}")
+    raise OptionError(f"unknown shape {shape!r}")
 
 
 def render_image(label: int, rng: np.random.Generator, size: int = 128) -> np.ndarray:
-    """One image of class ``label`` (float in [0, 1], shape (size, size)), drawn with ``rng``."""
-    if not 0 <= label < len(_CLASSES):
-        raise ValueError(f"label must be in 0..{len(_CLASSES) - 1}, got {label}")
+    """One image of class ``label``, drawn with ``rng``.
+
+    Parameters
+    ----------
+    label : int
+        The class, 0..9 (:data:`CLASS_NAMES`).
+    rng : numpy.random.Generator
+        The source of randomness (object position, scale, textures, clutter, noise).
+    size : int
+        Side of the square image in pixels (≥ 16; the layouts are defined for 128 and scaled).
+
+    Returns
+    -------
+    numpy.ndarray
+        Float grey levels in [0, 1], shape (size, size).
+
+    Raises
+    ------
+    SubsetError
+        ``label`` out of range.
+    EBFError
+        ``size`` not an integer ≥ 16; ``rng`` not a Generator.
+    """
+    check_rng(rng)
+    size = check_count(size, "size", 16)
+    if isinstance(label, (bool, np.bool_)) or not isinstance(label, (int, np.integer)) or not 0 <= label < len(_CLASSES):
+        raise SubsetError(f"label must be an integer in 0..{len(_CLASSES) - 1}, got {label!r}")
     k = size / 128.0
     Y, X = np.mgrid[0:size, 0:size].astype(float)
     # background: smooth noise at a random grey level
@@ -139,12 +169,39 @@ def render_image(label: int, rng: np.random.Generator, size: int = 128) -> np.nd
     return np.clip(img, 0, 1)
 
 
-def filter_bank(size: int, wavelengths=(4.0, 10.0), orientations: int = 4) -> np.ndarray:
-    """Complex Gabor transfer functions (one per scale × orientation) on the FFT grid, shape (F, size, size)."""
+def filter_bank(size: int, wavelengths: tuple[float, ...] = (4.0, 10.0), orientations: int = 4) -> np.ndarray:
+    """Complex Gabor transfer functions (one per scale × orientation) on the FFT grid (Sect. 5.5.2).
+
+    Parameters
+    ----------
+    size : int
+        Side of the (square) images.
+    wavelengths : sequence of float
+        Wavelengths in pixels (> 2: below the Nyquist limit), one scale each.
+    orientations : int
+        Orientations per scale, evenly spaced over 180°.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (len(wavelengths) · orientations, size, size), Gaussian bumps in frequency space.
+
+    Raises
+    ------
+    EBFError
+        Non-positive sizes or counts, wavelengths not finite or ≤ 2.
+    """
+    size = check_count(size, "size", 1)
+    orientations = check_count(orientations, "orientations", 1)
+    wl = np.asarray(wavelengths)
+    if wl.dtype == bool or wl.dtype.kind not in "iuf" or wl.ndim != 1 or wl.size == 0:
+        raise ShapeError(f"wavelengths must be a non-empty sequence of numbers, got {wavelengths!r}")
+    if not np.all(np.isfinite(wl)) or (wl <= 2).any():
+        raise EBFError(f"wavelengths must be finite and > 2 pixels (the Nyquist limit), got {wavelengths!r}")
     fy = np.fft.fftfreq(size)[:, None]
     fx = np.fft.fftfreq(size)[None, :]
     out = []
-    for lam in wavelengths:
+    for lam in wl.astype(float):
         f0 = 1.0 / lam
         sigma = 0.35 * f0  # octave-ish bandwidth
         for j in range(orientations):
@@ -170,15 +227,48 @@ def _block_energies(images: np.ndarray, bank: np.ndarray, block: int) -> np.ndar
 
 
 def descriptors_at(blocks: np.ndarray, positions: np.ndarray, patch: int = 32, cells: int = 2, block: int = 4) -> np.ndarray:
-    """The gist-like descriptor of the patch centred at each position (row, col), for every image.
+    """The gist-like descriptor of the patch centred at each position (row, col), for every image (Sect. 5.5.2).
 
-    ``blocks`` from :func:`_block_energies`; positions must be multiples of ``block`` (patch corners
-    on block boundaries). Each of the ``cells`` × ``cells`` cells of the patch contributes the
-    log-compressed mean energy of every filter and its mean intensity: shape (N, P, channels·cells²).
+    Parameters
+    ----------
+    blocks : array (N, F + 1, H / block, W / block)
+        Block-averaged filter energies and intensity (the generator's block table).
+    positions : int array (P, 2)
+        Patch centres (row, col), multiples of ``block``, with the patch inside the image.
+    patch : int
+        Patch side in pixels.
+    cells : int
+        The patch is split into cells × cells cells; ``patch / cells`` must be a multiple of ``block``.
+    block : int
+        Side of a block in pixels.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (N, P, (F + 1)·cells²): per cell the log-compressed mean energy of every filter and
+        the mean intensity.
+
+    Raises
+    ------
+    ShapeError
+        ``blocks`` not a finite 4-d array, ``positions`` not (P, 2) integers.
+    SubsetError
+        Positions off the block grid or with the patch outside the image.
     """
-    pos = np.asarray(positions, dtype=np.int64)
-    if (pos % block).any() or (patch // cells) % block:
-        raise ValueError(f"positions must be multiples of {block} and cells a multiple of {block} pixels")
+    B = as_finite_array(blocks, "blocks", ndim=4)
+    patch = check_count(patch, "patch", 1)
+    cells = check_count(cells, "cells", 1)
+    block = check_count(block, "block", 1)
+    raw = np.asarray(positions)
+    if raw.dtype == bool or raw.dtype.kind not in "iu" or raw.ndim != 2 or raw.shape[1] != 2:
+        raise ShapeError(f"positions must be an integer array of shape (P, 2), got {raw.dtype} {raw.shape}")
+    pos = raw.astype(np.int64)
+    if (pos % block).any() or patch % cells or (patch // cells) % block or (patch // 2) % block:
+        raise SubsetError(f"positions must be multiples of {block} and cells a multiple of {block} pixels")
+    H, W = B.shape[2] * block, B.shape[3] * block
+    if pos.size and ((pos - patch // 2).min() < 0 or (pos[:, 0] + patch // 2).max() > H or (pos[:, 1] + patch // 2).max() > W):
+        raise SubsetError(f"every patch of side {patch} around the positions must lie inside the {H} × {W} image")
+    blocks = B
     S = np.zeros(blocks.shape[:2] + (blocks.shape[2] + 1, blocks.shape[3] + 1))
     S[:, :, 1:, 1:] = blocks.cumsum(axis=2, dtype=np.float64).cumsum(axis=3)
     c = patch // cells // block
@@ -215,18 +305,66 @@ def _nearest(data: np.ndarray, codebook: np.ndarray) -> np.ndarray:
 
 
 def generate(images_per_class: int = 40, *, seed: int = 2014, size: int = 128, patch: int = 32, stride: int = 4,
-             n_features: int = 100, n_actions: int = 50, codebook_samples: int = 20_000, kmeans_iter: int = 25, keep_images: bool = True,
-             verbose: bool = False) -> dict:
+             n_features: int = 100, n_actions: int = 50, codebook_samples: int = 20_000, kmeans_iter: int = 25,
+             keep_images: bool = True, verbose: bool = False) -> RecognitionData:
     """Generate the data set (Sect. 5.5 stand-in); seeded and deterministic.
 
-    Returns a dict with
-    ``labels`` (N,), ``images`` (N, size, size) uint8 (if ``keep_images``), ``grid_positions`` (P, 2),
-    ``grid_actions`` (P,) — the action prototype nearest to each grid position, ``grid_features`` (N, P)
-    — the sensory prototype there, ``action_positions`` (A, 2), ``action_features`` (N, A),
-    ``action_descriptors`` (N, A, D) (the NN baseline), ``codebook`` (Z, D), ``class_names``, ``patch``.
     The class-conditional statistics are fixed by the seed alone, not by ``images_per_class``
     (image i of class c is drawn from its own generator).
+
+    Parameters
+    ----------
+    images_per_class : int
+        Images of each of the 10 classes (1..1000; the thesis uses 100).
+    seed : int
+        Seed of everything (images, prototypes, codebook samples).
+    size : int
+        Image side in pixels (a multiple of ``stride``, larger than ``patch``).
+    patch : int
+        Patch side in pixels (32: the thesis' 64 of a 256 image).
+    stride : int
+        Spacing of the grid of candidate patch positions (and the block size of the descriptors).
+    n_features : int
+        |Θ_z|, the number of sensory prototypes (100 in the thesis).
+    n_actions : int
+        |Θ_u|, the number of action prototypes (50 in the thesis).
+    codebook_samples : int
+        Random positions / descriptors the two k-means runs use (20 000 in Sect. 5.5.2); at least
+        ``max(n_features, n_actions)``.
+    kmeans_iter : int
+        Iterations of each k-means run.
+    keep_images : bool
+        Keep the images in the record.
+    verbose : bool
+        Print timings.
+
+    Returns
+    -------
+    ebf.recognition.RecognitionData
+        ``labels`` (N,), ``grid_positions`` (P, 2), ``grid_actions`` (P,) — the action prototype
+        nearest to each grid position, ``grid_features`` (N, P) — the sensory prototype there,
+        ``action_positions`` (A, 2), ``action_features`` (N, A), ``action_descriptors`` (N, A, D)
+        (the NN baseline), ``codebook`` (Z, D), ``n_features`` = Z, ``class_names``, ``patch``,
+        ``seed`` and the ``images`` (N, size, size) uint8 (if ``keep_images``).
+
+    Raises
+    ------
+    EBFError
+        Sizes or counts out of range (e.g. a patch that does not fit, more than 1000 images per class).
     """
+    images_per_class = check_count(images_per_class, "images_per_class", 1)
+    if images_per_class > 1000:
+        raise EBFError(f"at most 1000 images per class (one random stream each), got {images_per_class}")
+    seed = check_count(seed, "seed")
+    stride = check_count(stride, "stride", 1)
+    patch = check_count(patch, "patch", 2 * stride)
+    size = check_count(size, "size", patch + stride)
+    n_features = check_count(n_features, "n_features", 1)
+    n_actions = check_count(n_actions, "n_actions", 1)
+    codebook_samples = check_count(codebook_samples, "codebook_samples", max(n_features, n_actions))
+    kmeans_iter = check_count(kmeans_iter, "kmeans_iter", 1)
+    if size % stride or patch % (2 * stride):
+        raise EBFError(f"size ({size}) must be a multiple of stride ({stride}) and patch ({patch}) of 2·stride")
     t0 = time.perf_counter()
     C = len(_CLASSES)
     labels = np.repeat(np.arange(C), images_per_class)
@@ -249,7 +387,7 @@ def generate(images_per_class: int = 40, *, seed: int = 2014, size: int = 128, p
     order = np.lexsort((actions[:, 1], actions[:, 0]))  # row-major order of the prototypes, for plotting
     actions = actions[order]
     if np.unique(actions, axis=0).shape[0] < n_actions:
-        raise ValueError("two action prototypes snapped to the same grid position; use a smaller stride")
+        raise EBFError("two action prototypes snapped to the same grid position; use a smaller stride")
     grid_actions = np.argmin(((grid[:, None, :] - actions[None, :, :]) ** 2).sum(-1), axis=1)
     bank = filter_bank(size)
     grid_desc = []
@@ -272,26 +410,66 @@ def generate(images_per_class: int = 40, *, seed: int = 2014, size: int = 128, p
     action_features = _nearest((action_desc - mu) / sd, codebook).astype(np.int16)
     if verbose:
         print(f"codebooks and quantization after {time.perf_counter() - t0:.1f} s")
-    out = {
-        "labels": labels, "grid_positions": grid, "grid_actions": grid_actions.astype(np.int16),
-        "grid_features": grid_features, "action_positions": actions, "action_features": action_features,
-        "action_descriptors": ((action_desc - mu) / sd).astype(np.float32), "codebook": codebook,
-        "class_names": np.array(CLASS_NAMES), "patch": np.array(patch), "seed": np.array(seed),
-    }
-    if keep_images:
-        out["images"] = np.round(images * 255).astype(np.uint8)
-    return out
+    return RecognitionData(
+        labels=labels, grid_features=grid_features, grid_actions=grid_actions.astype(np.int16),
+        action_features=action_features, n_features=int(codebook.shape[0]), class_names=CLASS_NAMES,
+        grid_positions=grid, action_positions=actions,
+        action_descriptors=((action_desc - mu) / sd).astype(np.float32), codebook=codebook, patch=patch, seed=seed,
+        images=np.round(images * 255).astype(np.uint8) if keep_images else None)
 
 
-def save(dataset: dict, path: str) -> None:
-    """Write a data set from :func:`generate` to a compressed .npz file."""
-    np.savez_compressed(path, **dataset)
+def save(dataset: RecognitionData, path: str) -> None:
+    """Write a data set from :func:`generate` to a compressed .npz file.
+
+    Parameters
+    ----------
+    dataset : ebf.recognition.RecognitionData
+        The record to write (fields that are ``None`` are left out).
+    path : str
+        Output file name.
+
+    Raises
+    ------
+    EBFError
+        ``dataset`` is not a RecognitionData.
+    """
+    if not isinstance(dataset, RecognitionData):
+        raise EBFError(f"save() writes a RecognitionData, got {type(dataset).__name__}")
+    arrays = {f.name: getattr(dataset, f.name) for f in fields(RecognitionData) if getattr(dataset, f.name) is not None}
+    arrays["class_names"] = np.array(dataset.class_names)
+    np.savez_compressed(path, **arrays)
 
 
-def load(path: str) -> dict:
-    """Read a data set written by :func:`save` (or the CLI)."""
+def load(path: str) -> RecognitionData:
+    """Read a data set written by :func:`save` (or the CLI).
+
+    Parameters
+    ----------
+    path : str
+        A .npz file written by :func:`save`.
+
+    Returns
+    -------
+    ebf.recognition.RecognitionData
+        The validated record.
+
+    Raises
+    ------
+    EBFError
+        The file lacks a field of the record.
+    """
     with np.load(path, allow_pickle=False) as f:
-        return {k: f[k] for k in f.files}
+        raw = {k: f[k] for k in f.files}
+    known = {f.name for f in fields(RecognitionData)}
+    missing = {"labels", "grid_features", "grid_actions", "action_features", "n_features"} - raw.keys()
+    if missing:
+        raise EBFError(f"{path} is not a recognition data set: it lacks {sorted(missing)}")
+    kw = {k: v for k, v in raw.items() if k in known}
+    for k in ("n_features", "patch", "seed"):
+        if k in kw:
+            kw[k] = int(kw[k])
+    kw["class_names"] = tuple(str(c) for c in kw.get("class_names", ()))
+    return RecognitionData(**kw)
 
 
 def main(argv=None) -> None:
@@ -306,8 +484,7 @@ def main(argv=None) -> None:
     ds = generate(args.images_per_class, seed=args.seed, size=args.size, keep_images=not args.no_images,
                   codebook_samples=args.codebook_samples, verbose=True)
     save(ds, args.out)
-    print(f"wrote {args.out}: {ds['labels'].size} images, {ds['action_positions'].shape[0]} actions, "
-          f"{ds['codebook'].shape[0]} features")
+    print(f"wrote {args.out}: {ds.n_images} images, {ds.n_actions} actions, {ds.n_features} features")
 
 
 if __name__ == "__main__":

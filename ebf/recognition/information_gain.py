@@ -36,7 +36,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from scipy.special import logsumexp
 
-from ..errors import EBFError, FrameMismatchError, LikelihoodError, TotalConflictError
+from ..errors import EBFError, FrameMismatchError, LikelihoodError, ShapeError, TotalConflictError
 from ..frame import masks_to_bool
 from .inference import gbt_log_normalizer, gbt_pignistic_entropy, log_likelihoods, update_exact
 from ..samples import empirical_mass_function, quantized_focal_sets
@@ -99,7 +99,7 @@ def feature_distribution_exact(belief: MassFunction, conditionals: Sequence[Mass
     from ..decision import pignistic_vector
 
     if len(conditionals) != belief.frame.n:
-        raise EBFError(f"need one conditional m[x, u] per class ({belief.frame.n}), got {len(conditionals)}")
+        raise ShapeError(f"need one conditional m[x, u] per class ({belief.frame.n}), got {len(conditionals)}")
     Fz = conditionals[0].frame
     if any(c.frame != Fz for c in conditionals):
         raise FrameMismatchError("all conditionals m[x, u] must be on the same feature frame Θ_z")
@@ -126,7 +126,7 @@ def expected_gain(belief: MassFunction, pl_u, *, uncertainty: Callable[[MassFunc
     P = _pl_u(belief, pl_u)
     pz = feature_distribution(belief, P) if conditionals is None else feature_distribution_exact(belief, conditionals)
     if pz.shape != (P.shape[1],):
-        raise EBFError(f"the conditionals are over {pz.size} features, pl_u over {P.shape[1]}")
+        raise ShapeError(f"the conditionals are over {pz.size} features, pl_u over {P.shape[1]}")
     expected = sum(p * _posterior_uncertainty(belief, P[:, z], uncertainty) for z, p in enumerate(pz) if p > 0)
     return float(uncertainty(belief)) - expected
 
@@ -269,7 +269,7 @@ def ranking_agreement(reference, other) -> dict:
     """
     a, b = np.asarray(reference, dtype=float), np.asarray(other, dtype=float)
     if a.shape != b.shape or a.ndim != 1 or a.size < 2:
-        raise EBFError("need two gain vectors of the same length >= 2")
+        raise ShapeError("need two finite gain vectors of the same length >= 2")
     ra, rb = np.argsort(np.argsort(a)), np.argsort(np.argsort(b))
     n = a.size
     rho = 1 - 6 * float(((ra - rb) ** 2).sum()) / (n * (n * n - 1))

@@ -28,13 +28,18 @@ about Fig. 5.5 is checked in tests/test_learning.py and reported in Chapter 5.
 
 from __future__ import annotations
 
+import numbers
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
+
+from typing import Any
 
 import numpy as np
 
-from ..errors import EBFError, MassError
+from ..errors import AccuracyError, EBFError, FrameTooLargeError, MassError, OptionError, ShapeError, SubsetError
 from ..frame import Frame, popcount
 from ..mass import MassFunction, as_frame
+from ..validation import as_probability_vector, check_option, check_real
 
 __all__ = [
     "ml_estimate", "laplace", "idm", "goodman_intervals", "lower_probabilities",
@@ -46,13 +51,31 @@ __all__ = [
 MAX_LP_ELEMENTS = 14
 
 
-def _counts(frame: Frame, counts) -> np.ndarray:
+def _count_array(counts: Any) -> np.ndarray:
+    """Counts as a numeric array (..., d), d ≥ 1, finite and non-negative; integer dtype kept (exact results)."""
     n = np.asarray(counts)
-    if n.shape != (frame.n,):
-        raise EBFError(f"expected {frame.n} counts (one per element, frame order), got shape {n.shape}")
-    if not np.issubdtype(n.dtype, np.number) or np.any(n < 0) or not np.all(np.isfinite(n)):
-        raise EBFError("counts must be finite, non-negative numbers")
+    if n.dtype == bool or n.dtype.kind not in "iuf":
+        raise ShapeError(f"counts must be non-negative numbers, got dtype {n.dtype}")
+    if n.ndim == 0 or n.shape[-1] == 0:
+        raise ShapeError(f"counts must be an array (..., d) with d >= 1 elements, got shape {n.shape}")
+    if not np.all(np.isfinite(n)) or np.any(n < 0):
+        raise ShapeError("counts must be finite, non-negative numbers")
     return n
+
+
+def _counts(frame: Frame, counts: Any) -> np.ndarray:
+    n = _count_array(counts)
+    if n.shape != (frame.n,):
+        raise ShapeError(f"expected {frame.n} counts (one per element, frame order), got shape {n.shape}")
+    return n
+
+
+def _smoothing(s: Any) -> Any:
+    """The parameter s of Laplace / IDM: a real number > 0 (Fractions and ints kept for exact results)."""
+    if isinstance(s, Fraction) and s > 0:
+        return s
+    check_real(s, "s (the smoothing parameter)", low=0, low_open=True)
+    return s
 
 
 def _exact_counts(n: np.ndarray) -> bool:
@@ -67,7 +90,8 @@ def ml_estimate(frame: Frame | str, counts) -> MassFunction:
     frame = as_frame(frame)
     n = _counts(frame, counts)
     if n.sum() == 0:
-        raise EBFError("maximum likelihood needs at least one observation; use laplace() or idm() for n = 0")
+        raise MassError("maximum likelihood needs at least one observation (the counts sum to 0); "
+                        "use laplace() or idm() for n = 0")
     if _exact_counts(n):
         return MassFunction.bayesian(frame, [Fraction(int(k), int(n.sum())) for k in n])
     return MassFunction.bayesian(frame, n / n.sum())
@@ -77,8 +101,7 @@ def laplace(frame: Frame | str, counts, s=1) -> MassFunction:
     """Laplace (additive) smoothing: P(x_i | n) = (n_i + s) / (n + s·d) (Eq. 5.20), s > 0."""
     frame = as_frame(frame)
     n = _counts(frame, counts)
-    if not s > 0:
-        raise EBFError(f"the smoothing parameter s must be > 0, got {s}")
+    s = _smoothing(s)
     d, total = frame.n, n.sum()
     if _exact_counts(n) and isinstance(s, (int, Fraction)):
         return MassFunction.bayesian(frame, [(int(k) + Fraction(s)) / (int(total) + Fraction(s) * d) for k in n])
@@ -92,8 +115,7 @@ def idm(frame: Frame | str, counts, s=1) -> MassFunction:
     """
     frame = as_frame(frame)
     n = _counts(frame, counts)
-    if not s > 0:
-        raise EBFError(f"the IDM parameter s must be > 0, got {s}")
+    s = _smoothing(s)
     total = n.sum()
     exact = _exact_counts(n) and isinstance(s, (int, Fraction))
     denom = (int(total) + Fraction(s)) if exact else float(total + s)
@@ -106,13 +128,12 @@ def _chi2_quantile(alpha: float, d: int, quantile: str) -> float:
     # chdtri(k, p) is the χ²_k quantile of order 1 − p; scipy.special avoids importing scipy.stats
     from scipy.special import chdtri
 
-    if not 0 < alpha < 1:
-        raise EBFError(f"alpha must lie in (0, 1), got {alpha}")
+    alpha = check_real(alpha, "alpha", low=0, high=1, low_open=True, high_open=True)
     if quantile == "goodman":
         return float(chdtri(1, alpha / d))
     if quantile == "thesis":
         return float(chdtri(1, alpha))
-    raise EBFError(f"quantile must be 'goodman' (order 1 − α/d, Goodman 1965) or 'thesis' (order 1 − α), got {quantile!r}")
+    raise OptionError(f"quantile must be 'goodman' (order 1 − α/d, Goodman 1965) or 'thesis' (order 1 − α), got {quantile!r}")
 
 
 def goodman_intervals(counts, alpha: float = 0.05, quantile: str = "goodman") -> tuple[np.ndarray, np.ndarray]:
@@ -123,9 +144,7 @@ def goodman_intervals(counts, alpha: float = 0.05, quantile: str = "goodman") ->
     module docstring. For n = 0 the intervals are [0, 1]. ``counts`` may be a batch of shape
     (..., d): every row gets its own intervals (vectorised).
     """
-    n = np.asarray(counts, dtype=float)
-    if n.ndim == 0 or n.shape[-1] == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
-        raise EBFError("counts must be an array (..., d) of finite, non-negative numbers, d >= 1")
+    n = _count_array(counts).astype(float)
     total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
     a = _chi2_quantile(alpha, d, quantile)
     empty = total == 0
@@ -147,7 +166,8 @@ def lower_probabilities(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     lo, up = np.asarray(lower, float), np.asarray(upper, float)
     d = lo.size
     if d > MAX_LP_ELEMENTS + 6:
-        raise EBFError(f"lower probabilities of all 2^{d} sets are too many; use belmax_ordered for large frames")
+        raise FrameTooLargeError(f"lower probabilities of all 2^{d} sets are too many (limit d <= {MAX_LP_ELEMENTS + 6}); "
+                                 "use belmax_ordered for large frames")
     masks = np.arange(1 << d, dtype=np.int64)
     member = ((masks[:, None] >> np.arange(d)) & 1).astype(bool)
     inside = member @ lo
@@ -177,7 +197,7 @@ def belmax(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goo
     n = _counts(frame, counts)
     d = frame.n
     if d > MAX_LP_ELEMENTS:
-        raise EBFError(f"the BelMax LP has 2^{d} variables; for d > {MAX_LP_ELEMENTS} use belmax_ordered (BelMax*)")
+        raise FrameTooLargeError(f"the BelMax LP has 2^{d} variables; for d > {MAX_LP_ELEMENTS} use belmax_ordered (BelMax*)")
     lo, up = goodman_intervals(n, alpha, quantile)
     Plow = lower_probabilities(lo, up)
     A = np.arange(1, 1 << d, dtype=np.int64)  # variables: non-empty focal sets
@@ -188,7 +208,7 @@ def belmax(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goo
     res = linprog(cost, A_ub=sub.astype(float), b_ub=Plow[X], A_eq=np.ones((1, A.size)), b_eq=[1.0],
                   bounds=(0, None), method="highs")
     if res.status != 0:
-        raise EBFError(f"the BelMax linear program failed: {res.message}")
+        raise AccuracyError(f"the BelMax linear program failed: {res.message}; please report this input")
     return _clean(frame, A, res.x)
 
 
@@ -230,25 +250,110 @@ def belmax_ordered(frame: Frame | str, counts, alpha: float = 0.05, quantile: st
     return _clean(frame, masks, m)
 
 
-def possibility_of(probabilities) -> np.ndarray:
+def _probabilities(probabilities: Any, frame: Frame | None = None) -> tuple[list[Any], bool]:
+    """A probability distribution as a list in frame order (a mapping is read by its keys); exact or float."""
+    if isinstance(probabilities, Mapping):
+        if frame is None:
+            raise ShapeError("a mapping of probabilities needs a frame to order its keys")
+        probs: list[Any] = [0] * frame.n
+        for lab, p in probabilities.items():
+            try:
+                probs[frame.index(lab)] = p
+            except EBFError:
+                raise
+            except Exception as err:  # an unhashable key, ...
+                raise SubsetError(f"probability key {lab!r} is not an element of the frame") from err
+    else:
+        if isinstance(probabilities, (str, bytes)):
+            raise ShapeError("probabilities must be a sequence or mapping of numbers, got a string")
+        probs = list(np.asarray(probabilities, dtype=object).ravel()) if np.ndim(probabilities) else [probabilities]
+    if not probs:
+        raise MassError("probabilities must not be empty")
+    exact = all(isinstance(p, (int, Fraction)) and not isinstance(p, bool) for p in probs) and \
+        any(isinstance(p, Fraction) for p in probs)
+    if exact:
+        if any(p < 0 for p in probs) or sum(probs) != 1:
+            raise MassError(f"exact probabilities must be >= 0 and sum to exactly 1, they sum to {sum(probs)}")
+        return [Fraction(p) for p in probs], True
+    if any(isinstance(p, (bool, np.bool_)) or not isinstance(p, (numbers.Real, np.number)) for p in probs):
+        raise MassError("probabilities must be real numbers (or Fractions)")
+    arr = as_probability_vector(np.array([float(p) for p in probs]), "probabilities")
+    return list(arr / arr.sum()), False
+
+
+def _min_sums(p: np.ndarray) -> np.ndarray:
+    """Σ_k min(p_i, p_k) for every i (the sum of Eq. 5.38 and 5.42), O(d log d) by sorting."""
+    order = np.argsort(p, kind="stable")
+    q = p[order]
+    d = q.size
+    # for the j-th smallest: Σ_{k<=j} q_k + (d − 1 − j) q_j  (ties give equal sums either way)
+    out_sorted = np.cumsum(q) + (d - 1 - np.arange(d)) * q
+    # equal values must get equal sums: take the value of the last of each run of ties
+    last = np.searchsorted(q, q, side="right") - 1
+    out = np.empty(d)
+    out[order] = out_sorted[last]
+    return out
+
+
+def possibility_of(probabilities: Sequence[Any] | np.ndarray) -> np.ndarray:
     """poss(x_i) = Σ_k min(P(x_i), P(x_k)) (Eq. 5.38), the possibility of the q-least committed
-    isopignistic function of P."""
-    p = np.asarray(probabilities, dtype=object if any(isinstance(x, Fraction) for x in probabilities) else float)
-    if p.dtype == object:
-        return np.array([sum(min(a, b) for b in p) for a in p], dtype=object)
-    return np.minimum(p[:, None], p[None, :]).sum(axis=1)
+    isopignistic function of P.
+
+    Parameters
+    ----------
+    probabilities : sequence of float or Fraction
+        A probability distribution (non-negative, summing to 1; Fractions give exact results).
+
+    Returns
+    -------
+    numpy.ndarray
+        poss(x_i) in [0, 1] (object dtype of Fractions for exact input); the most probable
+        elements get exactly 1 (in floats the sum rounds to 1 ± 1 ulp; it is 1 by Eq. 5.38).
+
+    Raises
+    ------
+    MassError
+        Not a probability distribution.
+    """
+    probs, exact = _probabilities(probabilities)
+    if exact:
+        return np.array([sum(min(a, b) for b in probs) for a in probs], dtype=object)
+    p = np.asarray(probs, dtype=float)
+    poss = np.minimum(_min_sums(p), 1.0)
+    poss[p == p.max()] = 1.0  # Σ_k min(max P, P(x_k)) = Σ_k P(x_k) = 1 exactly
+    return poss
 
 
-def isopignistic_consonant(frame: Frame | str, probabilities) -> MassFunction:
+def isopignistic_consonant(frame: Frame | str, probabilities: Sequence[Any] | Mapping[Any, Any] | np.ndarray) -> MassFunction:
     """The q-least committed consonant mass function whose pignistic transform is P (Eq. 5.38–5.39).
 
     Built from the possibility distribution of :func:`possibility_of` through its level sets
-    (5.39); exact for Fraction probabilities.
+    (5.39); exact for Fraction probabilities. The result is normalized (m(∅) = 0): the most
+    probable elements have possibility exactly 1.
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ.
+    probabilities : sequence (frame order) or mapping label -> probability
+        P on Θ; a mapping is read by its keys (missing labels get 0).
+
+    Returns
+    -------
+    MassFunction
+        Consonant, normalized, with BetP = P.
+
+    Raises
+    ------
+    MassError
+        Not a probability distribution, or the wrong number of values.
+    SubsetError
+        A key that is not an element of the frame.
     """
     frame = as_frame(frame)
-    probs = list(probabilities.values()) if isinstance(probabilities, dict) else list(probabilities)
+    probs, _ = _probabilities(probabilities, frame)
     if len(probs) != frame.n:
-        raise EBFError(f"expected {frame.n} probabilities, got {len(probs)}")
+        raise MassError(f"expected {frame.n} probabilities, got {len(probs)}")
     return MassFunction.from_possibility(frame, list(possibility_of(probs)))
 
 
@@ -283,7 +388,7 @@ def _mcd_possibility(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
         bounds = [(l, u) for l, u in zip(lo, up)] + [(0, None)] * d
         res = linprog(cost, A_ub=A_ub, b_ub=np.zeros(2 * d), A_eq=A_eq, b_eq=[1.0], bounds=bounds, method="highs")
         if res.status != 0:
-            raise EBFError(f"the MCD linear program failed for element {i}: {res.message}")
+            raise AccuracyError(f"the MCD linear program failed for element {i}: {res.message}; please report this input")
         poss[i] = -res.fun
     return poss
 
@@ -293,7 +398,7 @@ def mcd_approx(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = 
     frame = as_frame(frame)
     n = _counts(frame, counts)
     _, up = goodman_intervals(n, alpha, quantile)
-    return MassFunction.from_possibility(frame, list(np.minimum(1.0, possibility_of(up))))
+    return MassFunction.from_possibility(frame, list(np.minimum(1.0, _min_sums(up))))
 
 
 def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quantile: str = "goodman",
@@ -308,20 +413,18 @@ def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quan
     ``"raise"`` or ``"uniform"`` (1/d, the no-information answer of a probabilist). The other
     methods are defined at n = 0 (Laplace uniform, IDM, BelMax* and MCD* vacuous).
     """
-    n = np.asarray(counts, dtype=float)
-    if n.ndim == 0 or n.shape[-1] == 0 or np.any(n < 0) or not np.all(np.isfinite(n)):
-        raise EBFError("counts must be an array (..., d) of finite, non-negative numbers, d >= 1")
+    check_option(method, ("ml", "laplace", "idm", "belmax_ordered", "mcd_approx"), "method")
+    check_option(empty, ("raise", "uniform"), "empty")
+    n = _count_array(counts).astype(float)
     total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
     if method == "ml":
         if (total == 0).any():
             if empty == "uniform":
                 return np.where(total == 0, 1.0 / d, n / np.where(total == 0, 1.0, total))
-            if empty != "raise":
-                raise EBFError(f"empty must be 'raise' or 'uniform', got {empty!r}")
-            raise EBFError("maximum likelihood needs at least one observation (or pass empty='uniform')")
+            raise MassError("maximum likelihood needs at least one observation (a row of counts sums to 0); "
+                            "pass empty='uniform'")
         return n / total
-    if not s > 0:
-        raise EBFError(f"the smoothing parameter s must be > 0, got {s}")
+    s = float(_smoothing(s))
     if method == "laplace":
         return (n + s) / (total + s * d)
     if method == "idm":
@@ -344,4 +447,4 @@ def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quan
         left = np.where(np.arange(d) == 0, 0.0, np.clip(left, 0.0, 1.0))    # the empty interval has P⁻ = 0
         right = np.where(np.arange(d) == d - 1, 0.0, np.clip(right, 0.0, 1.0))
         return np.clip(1.0 - left - right, 0.0, 1.0)
-    raise EBFError(f"unknown method {method!r}; choose ml, laplace, idm, belmax_ordered or mcd_approx")
+    raise AssertionError(method)  # unreachable: check_option above

@@ -120,8 +120,8 @@ def test_cross_validated_evaluation():
     grid_actions = np.array([0, 1, 2, 3])
     grid_features = np.zeros((labels.size, 4), dtype=np.int64)  # actions 1-3 see the same feature for every class
     grid_features[:, 0] = labels  # action 0 reveals the class
-    data = {"labels": labels, "grid_features": grid_features, "grid_actions": grid_actions,
-            "action_features": grid_features.copy(), "codebook": np.zeros((Z, 2))}
+    data = ebf.recognition.RecognitionData(labels=labels, grid_features=grid_features, grid_actions=grid_actions,
+                                           action_features=grid_features.copy(), n_features=Z, codebook=np.zeros((Z, 2)))
     folds = ebf.recognition.stratified_folds(labels, 3, rng)
     assert np.all(np.bincount(folds) == C * per // 3)
     for c in range(C):  # every class is spread evenly over the folds
@@ -132,3 +132,107 @@ def test_cross_validated_evaluation():
     assert done.sum() >= C * per // 3 and tr[done].all()  # a fold's worth of training images per fold
     part, ev = ebf.recognition.evaluate(data, "idm", 2000, folds, rng, items=np.flatnonzero(folds == 1), strategy="information_gain")
     assert ev.sum() == np.sum(folds == 1) and part[ev].all()
+
+
+def test_evaluate_needs_the_typed_record():
+    with pytest.raises(ebf.EBFError, match="RecognitionData"):
+        ebf.recognition.evaluate({"labels": np.zeros(3, int)}, "idm", 10, np.zeros(3, int), np.random.default_rng(0))
+
+
+def test_recognition_data_validates_its_fields():
+    ok = dict(labels=np.array([0, 1]), grid_features=np.array([[0, 1], [2, 0]]), grid_actions=np.array([0, 1]),
+              action_features=np.array([[0, 1], [2, 0]]), n_features=3)
+    d = ebf.recognition.RecognitionData(**ok)
+    assert (d.n_classes, d.n_actions, d.n_features, d.n_images) == (2, 2, 3, 2)
+    assert d.class_names == ("0", "1")
+    with pytest.raises(ebf.SubsetError):  # a feature index >= n_features
+        ebf.recognition.RecognitionData(**{**ok, "n_features": 2})
+    with pytest.raises(ebf.ShapeError):
+        ebf.recognition.RecognitionData(**{**ok, "grid_actions": np.array([0, 1, 1])})
+    with pytest.raises(ebf.SubsetError):  # more classes in labels than names
+        ebf.recognition.RecognitionData(**{**ok, "class_names": ("a",)})
+    with pytest.raises(AttributeError):  # frozen
+        d.n_features = 5
+
+
+def test_fixed_order_strategy_follows_the_given_order():
+    rng, pl = _problem(7, C=4, A=6, Z=5)
+    feats = rng.integers(0, 5, size=(5, 6))
+    order = [3, 0, 5, 1]
+    cur = ebf.recognition.recognition_curves(pl, feats, strategy="fixed", order=order)
+    assert cur["actions"].tolist() == [order] * 5  # T = len(order) actions, the same for every item
+    logP = np.log(pl)
+    for i in range(5):
+        run = ebf.recognition.recognize(pl, feats[i], strategy="fixed", order=order, threshold=1.1)
+        assert run.actions.tolist() == order
+        assert np.allclose(cur["pignistic"][i], run.pignistic, atol=1e-12)
+        # the belief after t fixed actions is the GBT of the product of their likelihoods (Eq. 5.2–5.4)
+        L = logP[:, order, feats[i, order]].sum(axis=1)
+        assert np.allclose(run.pignistic[-1], ebf.recognition.gbt_pignistic(L), atol=1e-12)
+        stop = ebf.recognition.recognize(pl, feats[i], strategy="fixed", order=order, threshold=0.6)
+        dec, used = ebf.recognition.classify(pl, feats[i:i + 1], strategy="fixed", order=order, threshold=0.6,
+                                             rng=np.random.default_rng(0))
+        assert used[0] == stop.actions.size and dec[0] == stop.decision
+    # default order: 0, 1, ..., |Θ_u| − 1
+    run = ebf.recognition.recognize(pl, feats[0], strategy="fixed", threshold=1.1)
+    assert run.actions.tolist() == list(range(6))
+
+
+@pytest.mark.parametrize("fn", ["recognize", "recognition_curves", "classify"])
+def test_unknown_strategy_and_bad_orders_are_rejected(fn):
+    rng, pl = _problem(8)
+    feats = rng.integers(0, pl.shape[2], size=(2, pl.shape[1]))
+    call = getattr(ebf.recognition, fn)
+    arg = feats[0] if fn == "recognize" else feats
+    with pytest.raises(ebf.OptionError, match="strategy"):
+        call(pl, arg, strategy="greedy", rng=np.random.default_rng(0))
+    with pytest.raises(ebf.SubsetError, match="repeat"):
+        call(pl, arg, strategy="fixed", order=[1, 1], rng=np.random.default_rng(0))
+    with pytest.raises(ebf.SubsetError):
+        call(pl, arg, strategy="fixed", order=[0, pl.shape[1]], rng=np.random.default_rng(0))
+
+
+def test_total_conflict_is_the_same_error_for_every_back_end():
+    """Issue 11: inference="closed_form" raised a bare EBFError where "exact" raised TotalConflictError."""
+    pl = np.array([[[1.0, 0.0]], [[1.0, 0.0]]])  # feature 1 is impossible under both classes
+    for inference in ("closed_form", "exact"):
+        with pytest.raises(ebf.TotalConflictError):
+            ebf.recognition.recognize(pl, [1], inference=inference)
+    with pytest.raises(ebf.TotalConflictError):
+        ebf.recognition.recognition_curves(pl, [[1]], strategy="fixed")
+
+
+def test_paired_difference():
+    m, se = ebf.recognition.paired_difference([1, 1, 0, 1], [0, 1, 0, 0])
+    d = np.array([1, 0, 0, 1.0])
+    assert m == pytest.approx(d.mean()) and se == pytest.approx(d.std(ddof=1) / 2)
+    m, se = ebf.recognition.paired_difference(np.array([True, False]), np.array([True, False]))
+    assert m == 0 and se == 0
+    with pytest.raises(ebf.ShapeError):
+        ebf.recognition.paired_difference([1.0], [0.0])
+
+
+def test_evaluate_through_run_repetitions_equals_serial():
+    """Fig. 5.11's runs through ebf.run_repetitions: thread pool and process pool give the serial results."""
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    rng = np.random.default_rng(11)
+    C, A, Z, per, P = 3, 5, 6, 6, 12
+    labels = np.repeat(np.arange(C), per)
+    gf = (rng.integers(0, 3, size=(labels.size, P)) + labels[:, None]) % Z
+    ga = np.arange(P) % A
+    data = ebf.recognition.RecognitionData(labels=labels, grid_features=gf, grid_actions=ga, action_features=gf[:, :A],
+                                           n_features=Z)
+    folds = ebf.recognition.stratified_folds(labels, 3, np.random.default_rng(1))
+
+    def runs():  # fresh generators each time: a run's Generator is its seed, and running it advances it
+        return [(data, m, sc, folds, np.random.default_rng(sc)) for m in ("idm", "ml") for sc in (10, 100)]
+
+    serial = [ebf.recognition.evaluate(*r) for r in runs()]
+    with ThreadPoolExecutor(2) as pool:
+        threaded = ebf.run_repetitions(ebf.recognition.evaluate, runs(), pool)
+    with ProcessPoolExecutor(2) as pool:
+        processes = ebf.run_repetitions(ebf.recognition.evaluate, runs(), pool)
+    assert not all(np.array_equal(serial[0], s) for s in serial[1:])  # the runs differ: the check can fail
+    for a, b, c in zip(serial, threaded, processes):
+        assert np.array_equal(a, b) and np.array_equal(a, c)

@@ -171,3 +171,28 @@ def test_importance_sampling_errors():
         ebf.recognition.update_sampled(prior, [0.5, 0.5, 0.5], 100, 0)
     with pytest.raises(ebf.LikelihoodError):
         ebf.recognition.update_sampled(prior, [0.5, 1.5, 0.5], 100, np.random.default_rng(0))
+
+
+def test_closed_form_pignistic_bounded_memory_and_a_stated_limit():
+    """Issue 11: gbt_log_pignistic needed O(|Θ|²) memory (killed at 100 000); now blocks, and refuses beyond the limit."""
+    import tracemalloc
+
+    n = 3000
+    a = np.log(np.random.default_rng(0).uniform(0.01, 1, n))
+    tracemalloc.start()
+    p = ebf.recognition.gbt_pignistic(a)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 200e6  # was n·n/2·8 bytes twice (~72 MB) per array; blocks of 2^22 terms now
+    assert p.sum() == pytest.approx(1) and np.all(np.diff(p[np.argsort(a)]) >= -1e-15)  # BetP ordered like L
+    with pytest.raises(ebf.FrameTooLargeError, match=str(ebf.recognition.MAX_CLOSED_FORM_ELEMENTS)):
+        ebf.recognition.gbt_pignistic(np.zeros(ebf.recognition.MAX_CLOSED_FORM_ELEMENTS + 1))
+
+
+def test_blocked_quadrature_equals_the_unblocked_one(monkeypatch):
+    from ebf.recognition import inference as I
+
+    a = np.log(np.random.default_rng(1).uniform(0.001, 1, (3, 41)))
+    whole = I.gbt_log_pignistic(a)
+    monkeypatch.setattr(I, "_BLOCK", 50)  # one node per block
+    assert np.allclose(I.gbt_log_pignistic(a), whole, atol=1e-13)

@@ -174,3 +174,32 @@ def test_belmax_ordered_plausibility_closed_form_on_random_counts():
         pl = ebf.recognition.singleton_plausibilities("belmax_ordered", counts, alpha=alpha)
         assert np.allclose(pl, [m.pl([x]) for x in range(d)], atol=1e-9)
         assert np.all(m.masses >= 0)
+
+
+def test_isopignistic_consonant_reads_a_mapping_by_its_keys():
+    """Issue 11: the keys were ignored and the values taken in dict order ("a" got 0.7)."""
+    m = ebf.recognition.isopignistic_consonant("abc", {"c": 0.7, "a": 0.2, "b": 0.1})
+    betp = ebf.pignistic_vector(m).astype(float)
+    assert np.allclose(betp, [0.2, 0.1, 0.7])
+    exact = ebf.recognition.isopignistic_consonant("abc", {"c": Fr(7, 10), "a": Fr(1, 5), "b": Fr(1, 10)})
+    assert list(ebf.pignistic_vector(exact)) == [Fr(1, 5), Fr(1, 10), Fr(7, 10)]
+    with pytest.raises(ebf.SubsetError):
+        ebf.recognition.isopignistic_consonant("abc", {"d": 1.0})
+
+
+def test_isopignistic_consonant_is_normalized_for_random_float_distributions():
+    """Issue 11: the top possibility rounded to 1 ± 1 ulp: MassError or m(∅) = 1.1e-16 for ~1/3 of inputs."""
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        d = int(rng.integers(2, 8))
+        p = rng.dirichlet(np.ones(d))
+        m = ebf.recognition.isopignistic_consonant(ebf.Frame(range(d)), p)
+        assert 0 not in m.masks.tolist()  # no mass on ∅
+        assert np.allclose(ebf.pignistic_vector(m).astype(float), p, atol=1e-12)
+        assert ebf.recognition.possibility_of(p).max() == 1.0
+
+
+def test_isopignistic_consonant_rejects_non_distributions():
+    for bad in ([0.5, 0.6, 0.1], [np.nan, 0.5, 0.5], [-0.1, 0.6, 0.5], ["a", "b", "c"], [0.5, 0.5]):
+        with pytest.raises(ebf.MassError):
+            ebf.recognition.isopignistic_consonant("abc", bad)
