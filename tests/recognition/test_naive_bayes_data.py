@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+import ebf
 from data_generators import naive_bayes as nb
 
 
@@ -28,7 +29,7 @@ def test_nested_counts_and_their_frequencies():
     sigma = np.sqrt(p * (1 - p) / 20_000)
     assert np.all(np.abs(f - p) <= 5 * sigma + 1e-12)
     assert np.all(c[:, :, 3][0] == 0)  # impossible values never drawn
-    with pytest.raises(ValueError):
+    with pytest.raises(ebf.ShapeError):
         nb.sample_counts(p, [5, 3], rng)
 
 
@@ -50,9 +51,29 @@ def test_items_follow_the_joint():
 def test_accuracy_curves_chance_at_zero_and_learning_with_samples():
     rng = np.random.default_rng(3)
     methods = [("ML", "ml", None), ("IDM", "idm", None), ("MCD*", "mcd_approx", 0.5)]
-    res = nb.accuracy_curves(methods, [0, 50], 200, rng, items_per_model=10, chunk=100)
+    res = nb.accuracy_curves(methods, [0, 50], 200, rng, items_per_model=10, chunk=100, workers=1)
     n = 200 * 10
     for label, (acc, se) in res.items():
         # no samples: every method is at chance (ties broken at random), within 5 binomial sigmas
         assert abs(acc[0] - 0.5) <= 5 * np.sqrt(0.25 / n), label
     assert res["IDM"][0][1] > 0.9  # 50 samples per distribution make the problem easy
+
+
+def test_accuracy_curves_identical_serially_and_on_thread_and_process_pools():
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    methods = [("ML", "ml", None), ("BelMax*", "belmax_ordered", 0.5)]
+    args = (methods, [0, 3, 20], 60)
+    serial = nb.accuracy_curves(*args, np.random.default_rng(4), items_per_model=5, chunk=20, workers=1)
+    with ThreadPoolExecutor(2) as pool:
+        threaded = nb.accuracy_curves(*args, np.random.default_rng(4), items_per_model=5, chunk=20, executor=pool)
+    with ProcessPoolExecutor(2) as pool:
+        processes = nb.accuracy_curves(*args, np.random.default_rng(4), items_per_model=5, chunk=20, executor=pool)
+    other = nb.accuracy_curves(*args, np.random.default_rng(5), items_per_model=5, chunk=20, workers=1)
+    for label in serial:
+        for res in (threaded, processes):
+            assert np.array_equal(serial[label][0], res[label][0]) and np.array_equal(serial[label][1], res[label][1])
+    assert any(not np.array_equal(serial[k][0], other[k][0]) for k in serial)  # another seed gives other numbers
+    # the runs are accuracy_hits calls: their concatenation is what the curves average
+    hits = nb.accuracy_hits(methods, [0, 3, 20], 20, np.random.default_rng(4).spawn(3)[0], 5)
+    assert hits["ML"].shape == (3, 100)
