@@ -49,7 +49,7 @@ from .learning import singleton_plausibilities
 __all__ = [
     "METHODS", "STRATEGIES", "RecognitionData", "sensorimotor_model", "sensorimotor_histograms", "RecognitionRun",
     "recognize", "recognition_curves", "classify", "nearest_neighbour", "stratified_folds", "evaluate",
-    "paired_difference",
+    "evaluate_curves", "paired_difference",
 ]
 
 #: the constructions of Sect. 5.4 usable on large feature frames (|Θ_z| = 100), by their names in
@@ -850,6 +850,76 @@ def evaluate(data: RecognitionData, method: str, sample_count: int, folds: np.nd
         correct[test] = dec == labels[test]
         evaluated[test] = True
     return (correct, evaluated) if (on == "train" or items is not None) else correct
+
+
+def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds: np.ndarray,
+                    rng: np.random.Generator, *, strategy: str = "random", max_actions: int | None = None,
+                    order: Sequence[int] | None = None, alpha: float = 0.5) -> dict[str, np.ndarray]:
+    """Cross-validated per-step curves of every image: H_BetP and correctness after 0..T actions (Fig. 5.13).
+
+    For every fold: the model from ``sample_count`` samples per class of the other folds
+    (:func:`sensorimotor_histograms`, :func:`sensorimotor_model`), then :func:`recognition_curves`
+    of the fold's images with ``strategy`` and no stopping rule. Ties of the decision (t = 0) are
+    broken at random.
+
+    Parameters
+    ----------
+    data : RecognitionData
+        The data set.
+    method : str
+        One of :data:`METHODS`.
+    sample_count : int
+        Training samples per class.
+    folds : int array (N,)
+        Fold of every image.
+    rng : numpy.random.Generator
+        The run's randomness.
+    strategy : {"random", "information_gain", "fixed"}
+        The action selection.
+    max_actions : int, optional
+        T (default all actions).
+    order : sequence of int, optional
+        The order of ``strategy="fixed"``.
+    alpha : float
+        As in :func:`sensorimotor_model`.
+
+    Returns
+    -------
+    dict
+        "entropy" (N, T+1) in bits, "correct" (N, T+1) bool, "actions" (N, T) of every image.
+
+    Raises
+    ------
+    EBFError
+        As :func:`evaluate`.
+    """
+    if not isinstance(data, RecognitionData):
+        raise EBFError(f"data must be a RecognitionData, got {type(data).__name__}")
+    check_rng(rng)
+    check_option(method, METHODS, "method")
+    check_option(strategy, STRATEGIES, "strategy")
+    folds = _int_array(folds, "folds", 1)
+    N = data.n_images
+    if folds.shape != (N,):
+        raise ShapeError(f"folds must give the fold of each of the {N} images, got shape {folds.shape}")
+    if np.unique(folds).size < 2:
+        raise EBFError("cross-validation needs at least 2 folds")
+    T = _max_actions(max_actions, data.n_actions)
+    if strategy == "fixed":
+        T = min(T, _fixed_order(order, data.n_actions).size)
+    out = {"entropy": np.zeros((N, T + 1)), "correct": np.zeros((N, T + 1), dtype=bool),
+           "actions": np.zeros((N, T), dtype=np.int64)}
+    for f in np.unique(folds):
+        train, test = np.flatnonzero(folds != f), np.flatnonzero(folds == f)
+        counts = sensorimotor_histograms(data.labels, data.grid_features, data.grid_actions, sample_count, rng,
+                                         n_classes=data.n_classes, n_actions=data.n_actions,
+                                         n_features=data.n_features, images=train)
+        pl = sensorimotor_model(counts, method, alpha=alpha)
+        cur = recognition_curves(pl, data.action_features[test], strategy=strategy, rng=rng, max_actions=T, order=order)
+        out["entropy"][test] = cur["entropy"]
+        out["correct"][test] = cur["decision"] == data.labels[test, None]
+        out["actions"][test] = cur["actions"]
+    return out
 
 
 def _scores(a: Any) -> np.ndarray:

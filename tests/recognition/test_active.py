@@ -236,3 +236,28 @@ def test_evaluate_through_run_repetitions_equals_serial():
     assert not all(np.array_equal(serial[0], s) for s in serial[1:])  # the runs differ: the check can fail
     for a, b, c in zip(serial, threaded, processes):
         assert np.array_equal(a, b) and np.array_equal(a, c)
+
+
+def test_evaluate_curves_agree_with_recognition_curves_per_fold():
+    rng = np.random.default_rng(12)
+    C, A, Z, per, P = 3, 5, 6, 6, 12
+    labels = np.repeat(np.arange(C), per)
+    gf = (rng.integers(0, 3, size=(labels.size, P)) + labels[:, None]) % Z
+    data = ebf.recognition.RecognitionData(labels=labels, grid_features=gf, grid_actions=np.arange(P) % A,
+                                           action_features=gf[:, :A], n_features=Z)
+    folds = ebf.recognition.stratified_folds(labels, 2, np.random.default_rng(1))
+    for strategy in ebf.recognition.STRATEGIES:
+        out = ebf.recognition.evaluate_curves(data, "idm", 200, folds, np.random.default_rng(3), strategy=strategy,
+                                              max_actions=4, order=[4, 3, 2, 1])
+        assert out["entropy"].shape == (labels.size, 5) and out["correct"].shape == (labels.size, 5)
+        assert np.allclose(out["entropy"][:, 0], np.log2(C))  # vacuous start
+        # by hand for fold 0 (same random stream: histograms of fold 0 come first)
+        r = np.random.default_rng(3)
+        train, test = np.flatnonzero(folds != 0), np.flatnonzero(folds == 0)
+        counts = ebf.recognition.sensorimotor_histograms(labels, gf, np.arange(P) % A, 200, r, n_classes=C, n_actions=A,
+                                                         n_features=Z, images=train)
+        pl = ebf.recognition.sensorimotor_model(counts, "idm")
+        cur = ebf.recognition.recognition_curves(pl, gf[test, :A], strategy=strategy, rng=r, max_actions=4,
+                                                 order=[4, 3, 2, 1])
+        assert np.allclose(out["entropy"][test], cur["entropy"])
+        assert np.array_equal(out["correct"][test], cur["decision"] == labels[test, None])
