@@ -854,7 +854,8 @@ def evaluate(data: RecognitionData, method: str, sample_count: int, folds: np.nd
 
 def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds: np.ndarray,
                     rng: np.random.Generator, *, strategy: str = "random", max_actions: int | None = None,
-                    order: Sequence[int] | None = None, alpha: float = 0.5) -> dict[str, np.ndarray]:
+                    order: Sequence[int] | None = None, alpha: float = 0.5,
+                    items: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Cross-validated per-step curves of every image: H_BetP and correctness after 0..T actions (Fig. 5.13).
 
     For every fold: the model from ``sample_count`` samples per class of the other folds
@@ -882,11 +883,14 @@ def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds
         The order of ``strategy="fixed"``.
     alpha : float
         As in :func:`sensorimotor_model`.
+    items : int array, optional
+        Evaluate only these images (default all); the models are still trained on the other folds.
 
     Returns
     -------
     dict
-        "entropy" (N, T+1) in bits, "correct" (N, T+1) bool, "actions" (N, T) of every image.
+        "items" (M,) — the evaluated images in increasing order (all N by default) — and, row by
+        row for them, "entropy" (M, T+1) in bits, "correct" (M, T+1) bool, "actions" (M, T).
 
     Raises
     ------
@@ -907,10 +911,16 @@ def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds
     T = _max_actions(max_actions, data.n_actions)
     if strategy == "fixed":
         T = min(T, _fixed_order(order, data.n_actions).size)
+    chosen = np.ones(N, dtype=bool)
+    if items is not None:
+        chosen[:] = False
+        chosen[check_index(np.atleast_1d(np.asarray(items)), N, "items")] = True
     out = {"entropy": np.zeros((N, T + 1)), "correct": np.zeros((N, T + 1), dtype=bool),
            "actions": np.zeros((N, T), dtype=np.int64)}
     for f in np.unique(folds):
-        train, test = np.flatnonzero(folds != f), np.flatnonzero(folds == f)
+        train, test = np.flatnonzero(folds != f), np.flatnonzero((folds == f) & chosen)
+        if test.size == 0:
+            continue
         counts = sensorimotor_histograms(data.labels, data.grid_features, data.grid_actions, sample_count, rng,
                                          n_classes=data.n_classes, n_actions=data.n_actions,
                                          n_features=data.n_features, images=train)
@@ -919,7 +929,8 @@ def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds
         out["entropy"][test] = cur["entropy"]
         out["correct"][test] = cur["decision"] == data.labels[test, None]
         out["actions"][test] = cur["actions"]
-    return out
+    keep = np.flatnonzero(chosen)
+    return {"items": keep, **{k: v[keep] for k, v in out.items()}}
 
 
 def _scores(a: Any) -> np.ndarray:

@@ -41,7 +41,6 @@ from functools import lru_cache
 from typing import Any
 
 import numpy as np
-from scipy.special import logsumexp
 
 from ..errors import EBFError, FrameTooLargeError, LikelihoodError, MassError, ShapeError, TotalConflictError
 from ..frame import bool_to_masks, mask_dtype, masks_to_bool
@@ -310,9 +309,12 @@ def gbt_log_normalizer(log_l: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore"):
         log1m = np.log1p(-np.exp(a))
     cum = np.cumsum(log1m, axis=-1)
-    before = np.concatenate((np.zeros_like(cum[..., :1]), cum[..., :-1]), axis=-1)  # Σ_{y<x} log(1 − L(y))
-    terms = np.where(np.isneginf(a) | np.isneginf(before), -np.inf, a + np.where(np.isneginf(before), 0.0, before))
-    return logsumexp(terms, axis=-1)
+    terms = a.copy()  # log L(x) + Σ_{y<x} log(1 − L(y)); both ≤ 0, so no inf − inf
+    terms[..., 1:] += cum[..., :-1]
+    top = terms.max(axis=-1, keepdims=True)  # log-sum-exp by hand (scipy's is several times slower here)
+    top = np.where(np.isfinite(top), top, 0.0)
+    with np.errstate(divide="ignore"):
+        return np.log(np.exp(terms - top).sum(axis=-1)) + top[..., 0]
 
 
 @lru_cache(maxsize=64)
@@ -372,8 +374,13 @@ def gbt_log_pignistic(log_l: np.ndarray, log_normalizer: np.ndarray | None = Non
     integral = np.zeros(a.shape)
     for lo in range(0, t.size, step):
         tj, wj = t[lo:lo + step], w[lo:lo + step]
-        f = np.log1p(-L[..., None, :] * (1 - tj)[:, None])  # (..., J', n); 1 − L(1 − t) ≥ t > 0
-        rest = np.exp(f.sum(axis=-1, keepdims=True) - f)  # Π_{y≠x}
+        g = 1.0 - L[..., None, :] * (1 - tj)[:, None]  # (..., J', n); 1 − L(1 − t) ≥ t > 0 at the interior nodes
+        total = np.prod(g, axis=-1, keepdims=True)
+        if np.all(total > 1e-280):
+            rest = total / g  # Π_{y≠x}, by division: no logarithms on the hot path
+        else:  # a product underflows (large |Θ|): the same in log space
+            f = np.log(g)
+            rest = np.exp(f.sum(axis=-1, keepdims=True) - f)
         integral += np.einsum("j,...jx->...x", wj, rest)
     with np.errstate(divide="ignore"):
         return a + np.log(integral) - logN[..., None]

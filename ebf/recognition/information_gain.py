@@ -32,6 +32,7 @@ functions for one action take ``pl_u = pl[:, u, :]`` of shape (|Θ|, |Θ_z|).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from scipy.special import logsumexp
@@ -43,6 +44,17 @@ from ..samples import empirical_mass_function, quantized_focal_sets
 from ..mass import MassFunction
 from ..samples import unique_rows
 from ..uncertainty import pignistic_entropy
+from ..validation import as_finite_array, as_likelihoods, check_count, check_index, check_rng
+
+
+def _log_l(a: Any) -> np.ndarray:
+    raw = np.asarray(a)
+    if raw.dtype == bool or raw.dtype.kind not in "iuf":
+        raise LikelihoodError(f"log-likelihoods must be real numbers, got dtype {raw.dtype}")
+    arr = raw.astype(float)
+    if arr.ndim == 0 or arr.shape[-1] == 0 or np.isnan(arr).any() or (arr > 1e-12).any():
+        raise LikelihoodError("log-likelihoods must be an array (..., |Θ|) of values <= 0 (no NaN)")
+    return np.minimum(arr, 0.0)
 
 __all__ = [
     "feature_plausibility", "feature_distribution", "feature_distribution_exact", "feature_distribution_sampled",
@@ -50,9 +62,11 @@ __all__ = [
 ]
 
 
-def _pl_u(belief: MassFunction, pl_u) -> np.ndarray:
-    P = np.asarray(pl_u, dtype=float)
-    if P.ndim != 2 or P.shape[0] != belief.frame.n:
+def _pl_u(belief: MassFunction, pl_u: Any) -> np.ndarray:
+    if not isinstance(belief, MassFunction):
+        raise EBFError(f"belief must be a MassFunction on the class frame, got {type(belief).__name__}")
+    P = as_likelihoods(pl_u, "pl_u")
+    if P.ndim != 2 or P.shape[0] != belief.frame.n or P.shape[1] == 0:
         raise LikelihoodError(f"pl_u must have shape (|Θ| = {belief.frame.n}, |Θ_z|), got {P.shape}")
     if not np.all((P >= 0) & (P <= 1)):
         raise LikelihoodError("pl_u holds singleton plausibilities pl[x, u](z) and must lie in [0, 1]")
@@ -69,15 +83,53 @@ def _set_plausibilities(X: np.ndarray, P: np.ndarray) -> np.ndarray:
     return np.where(certain, 1.0, -np.expm1(S))
 
 
-def feature_plausibility(belief: MassFunction, pl_u) -> np.ndarray:
-    """pl[z_{1:t−1}, u_t](z) = Σ_X pl[X, u_t](z) m(X) for every feature z, exactly (Eq. 5.16–5.18)."""
+def feature_plausibility(belief: MassFunction, pl_u: np.ndarray) -> np.ndarray:
+    """pl[z_{1:t−1}, u_t](z) = Σ_X pl[X, u_t](z) m(X) for every feature z, exactly (Eq. 5.16–5.18).
+
+    Parameters
+    ----------
+    belief : MassFunction
+        The class belief at t − 1.
+    pl_u : array (|Θ|, |Θ_z|)
+        The model of action u_t, pl[x, u_t](z) ∈ [0, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        The plausibility of every feature, shape (|Θ_z|,), values in [0, 1].
+
+    Raises
+    ------
+    LikelihoodError
+        ``pl_u`` of the wrong shape or outside [0, 1].
+    """
     P = _pl_u(belief, pl_u)
     X = masks_to_bool(belief.masks, belief.frame.n)
     return belief.masses.astype(float) @ _set_plausibilities(X, P)
 
 
-def feature_distribution(belief: MassFunction, pl_u) -> np.ndarray:
-    """BetP[z_{1:t−1}, u_t, e_z](z) ∝ pl[z_{1:t−1}, u_t](z) with the uniform feature prior (Eq. 5.14–5.15)."""
+def feature_distribution(belief: MassFunction, pl_u: np.ndarray) -> np.ndarray:
+    """BetP[z_{1:t−1}, u_t, e_z](z) ∝ pl[z_{1:t−1}, u_t](z) with the uniform feature prior (Eq. 5.14–5.15).
+
+    Parameters
+    ----------
+    belief : MassFunction
+        The class belief at t − 1.
+    pl_u : array (|Θ|, |Θ_z|)
+        The model of action u_t.
+
+    Returns
+    -------
+    numpy.ndarray
+        P(z), shape (|Θ_z|,), summing to 1.
+
+    Raises
+    ------
+    TotalConflictError
+        Every feature is impossible under the belief.
+    LikelihoodError
+        Invalid ``pl_u``.
+    """
     p = feature_plausibility(belief, pl_u)
     if p.sum() <= 0:
         raise TotalConflictError("every feature is impossible under the belief for this action")
@@ -94,6 +146,18 @@ def feature_distribution_exact(belief: MassFunction, conditionals: Sequence[Mass
     conditionals : sequence of MassFunction
         m[x, u_t] over Θ_z for every class x in frame order (normalized). m[X, u_t] is their
         disjunctive combination over x ∈ X (Eq. 5.13, 2.60). The cost is exponential in |Θ_z|.
+
+    Returns
+    -------
+    numpy.ndarray
+        P(z) over Θ_z (frame order of the conditionals), summing to 1.
+
+    Raises
+    ------
+    ShapeError
+        Not one conditional per class.
+    FrameMismatchError
+        Conditionals on different feature frames.
     """
     from ..conditional_beliefs import set_conditional
     from ..decision import pignistic_vector
@@ -114,32 +178,82 @@ def _posterior_uncertainty(belief: MassFunction, lik: np.ndarray, uncertainty) -
     return float(uncertainty(update_exact(belief, lik)))
 
 
-def expected_gain(belief: MassFunction, pl_u, *, uncertainty: Callable[[MassFunction], float] = pignistic_entropy,
-                     conditionals: Sequence[MassFunction] | None = None) -> float:
+def expected_gain(belief: MassFunction, pl_u: np.ndarray, *,
+                  uncertainty: Callable[[MassFunction], float] = pignistic_entropy,
+                  conditionals: Sequence[MassFunction] | None = None) -> float:
     """Expected information gain I(u_t) of one action, with exact inference (Eq. 5.5, 5.9).
 
-    P(z) is the uniform-feature-prior distribution (Eq. 5.14–5.18) unless ``conditionals`` (the
-    class-conditional mass functions m[x, u_t] over Θ_z) are given, then the exact one (Eq. 5.10–5.13).
-    Each posterior is :func:`ebf.inference.update_exact`, so the frame must be small. ``uncertainty``
-    is U (default H_BetP, Eq. 2.89; any measure works, footnote 3 of Sect. 5.3.2).
+    Parameters
+    ----------
+    belief : MassFunction
+        The class belief at t − 1 (small frame: every posterior is computed exactly).
+    pl_u : array (|Θ|, |Θ_z|)
+        The model of the action.
+    uncertainty : callable MassFunction -> float
+        U (default H_BetP, Eq. 2.89; any measure works, footnote 3 of Sect. 5.3.2).
+    conditionals : sequence of MassFunction, optional
+        The class-conditional mass functions m[x, u_t] over Θ_z; then P(z) is the exact feature
+        distribution (Eq. 5.10–5.13) instead of the uniform-feature-prior one (Eq. 5.14–5.18).
+
+    Returns
+    -------
+    float
+        U(now) − Σ_z P(z) U(posterior after z), each posterior by
+        :func:`ebf.recognition.update_exact`.
+
+    Raises
+    ------
+    TotalConflictError
+        Every feature impossible under the belief.
+    ShapeError, LikelihoodError
+        Mismatched conditionals or invalid ``pl_u``.
     """
     P = _pl_u(belief, pl_u)
     pz = feature_distribution(belief, P) if conditionals is None else feature_distribution_exact(belief, conditionals)
     if pz.shape != (P.shape[1],):
         raise ShapeError(f"the conditionals are over {pz.size} features, pl_u over {P.shape[1]}")
+    if not callable(uncertainty):
+        raise EBFError(f"uncertainty must be a function MassFunction -> float, got {type(uncertainty).__name__}")
     expected = sum(p * _posterior_uncertainty(belief, P[:, z], uncertainty) for z, p in enumerate(pz) if p > 0)
     return float(uncertainty(belief)) - expected
 
 
-def feature_distribution_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.Generator,
+def feature_distribution_sampled(belief: MassFunction, pl_u: np.ndarray, size: int, rng: np.random.Generator,
                                  *, quantize: bool = True, samples: np.ndarray | None = None) -> np.ndarray:
     """Lines 2–11 of Fig. 5.4: P(z) ∝ (1/K) Σ_k pl[X^{[k]}, u_t](z) with X^{[k]} drawn from the belief.
 
-    The prior samples are quantized (:func:`ebf.quantized_focal_sets`) unless
-    ``quantize=False``; pass ``samples`` to reuse given ones. O(K |Θ| |Θ_z|).
+    Parameters
+    ----------
+    belief : MassFunction
+        The class belief at t − 1.
+    pl_u : array (|Θ|, |Θ_z|)
+        The model of the action.
+    size : int
+        K, the number of samples (≥ 1).
+    rng : numpy.random.Generator
+        Draws the samples.
+    quantize : bool
+        Quantized samples (:func:`ebf.quantized_focal_sets`, the default) or independent ones.
+    samples : bool array (K, |Θ|), optional
+        Reuse given samples instead of drawing them.
+
+    Returns
+    -------
+    numpy.ndarray
+        Estimated P(z), summing to 1. O(K |Θ| |Θ_z|).
+
+    Raises
+    ------
+    TotalConflictError
+        Every feature impossible under the samples.
     """
     P = _pl_u(belief, pl_u)
-    X = samples if samples is not None else _draw(belief, size, rng, quantize)
+    if samples is not None:
+        X = np.asarray(samples)
+        if X.dtype != bool or X.ndim != 2 or X.shape[1] != belief.frame.n or X.shape[0] == 0:
+            raise ShapeError(f"samples must be a boolean array (K >= 1, |Θ| = {belief.frame.n}), got {X.dtype} {X.shape}")
+    else:
+        X = _draw(belief, check_count(size, "size", 1), rng, quantize)
     first, inverse = unique_rows(X)  # the samples repeat (quantized counts): evaluate each distinct set once
     p = np.bincount(inverse, minlength=first.size) @ _set_plausibilities(X[first], P) / X.shape[0]
     if p.sum() <= 0:
@@ -147,7 +261,7 @@ def feature_distribution_sampled(belief: MassFunction, pl_u, size: int, rng: np.
     return p / p.sum()
 
 
-def _draw(belief, size, rng, quantize):
+def _draw(belief: MassFunction, size: int, rng: np.random.Generator, quantize: bool) -> np.ndarray:
     from ..samples import sample_focal_sets
     return quantized_focal_sets(belief, size, rng) if quantize else sample_focal_sets(belief, size, rng)
 
@@ -155,10 +269,37 @@ def _draw(belief, size, rng, quantize):
 _CHUNK_ELEMENTS = 1 << 21  # features per vectorised batch: at most this many (feature, sample, class) triples
 
 
-def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.Generator, *,
-                             inference_size: int | None = None, uncertainty: Callable[[MassFunction], float] | None = None,
-                             quantize: bool = True) -> float:
+def expected_gain_sampled(belief: MassFunction, pl_u: np.ndarray, size: int, rng: np.random.Generator, *,
+                          inference_size: int | None = None, uncertainty: Callable[[MassFunction], float] | None = None,
+                          quantize: bool = True) -> float:
     """The Monte-Carlo expected information gain of Fig. 5.4.
+
+    Parameters
+    ----------
+    belief : MassFunction
+        The class belief at t − 1 (any frame size).
+    pl_u : array (|Θ|, |Θ_z|)
+        The model of the action.
+    size : int
+        K of lines 2–11 (≥ 1).
+    rng : numpy.random.Generator
+        The source of randomness.
+    inference_size : int, optional
+        K of lines 12–17 (default ``size``).
+    uncertainty : callable, optional
+        U (default H_BetP, computed from the weighted samples directly).
+    quantize : bool
+        Quantized prior samples (default) or independent ones.
+
+    Returns
+    -------
+    float
+        The estimated gain (in bits for the default U).
+
+    Raises
+    ------
+    TotalConflictError
+        Every feature impossible under the samples.
 
     Lines 2–11: P(z) from ``size`` samples of the belief (:func:`feature_distribution_sampled`).
     Lines 12–17: for every feature with P(z) > 0, the posterior by the importance-sampling
@@ -176,8 +317,13 @@ def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.
     from .inference import importance_sampling_posteriors
 
     P = _pl_u(belief, pl_u)
+    check_rng(rng)
+    size = check_count(size, "size", 1)
+    K2 = size if inference_size is None else check_count(inference_size, "inference_size", 1)
+    if uncertainty is not None and not callable(uncertainty):
+        raise EBFError(f"uncertainty must be a function MassFunction -> float, got {type(uncertainty).__name__}")
     pz = feature_distribution_sampled(belief, P, size, rng, quantize=quantize)
-    X = _draw(belief, inference_size or size, rng, quantize)
+    X = _draw(belief, K2, rng, quantize)
     U_now = pignistic_entropy(belief) if uncertainty is None else float(uncertainty(belief))
     feats = np.flatnonzero(pz > 0)
     per_call = max(1, _CHUNK_ELEMENTS // max(1, X.shape[0] * X.shape[1]))
@@ -209,7 +355,8 @@ def expected_gain_sampled(belief: MassFunction, pl_u, size: int, rng: np.random.
     return U_now - expected
 
 
-def gbt_expected_gain(log_l, pl=None, *, log_pl=None, base: float | None = 2) -> np.ndarray:
+def gbt_expected_gain(log_l: np.ndarray, pl: np.ndarray | None = None, *, log_pl: np.ndarray | None = None,
+                      base: float | None = 2) -> np.ndarray:
     """Exact expected information gain (uniform feature prior, U = H_BetP) of every action, for GBT beliefs.
 
     For the belief GBT(L) (vacuous prior after features with product likelihood L, Eq. 2.77) and
@@ -225,12 +372,25 @@ def gbt_expected_gain(log_l, pl=None, *, log_pl=None, base: float | None = 2) ->
     pl, log_pl : array (|Θ|, |Θ_u|, |Θ_z|)
         The model, or its logarithm.
 
+    base : float or None
+        Base of the logarithm (2: bits; None: nats).
+
     Returns
     -------
-    array (..., |Θ_u|) of gains (in bits for ``base=2``).
+    numpy.ndarray
+        Gains of shape (..., |Θ_u|) (in bits for ``base=2``).
+
+    Raises
+    ------
+    LikelihoodError
+        A model of the wrong shape or outside [0, 1], or invalid log-likelihoods.
+    TotalConflictError
+        A belief with every likelihood 0.
     """
-    a = np.asarray(log_l, dtype=float)
-    lp = log_likelihoods(pl) if log_pl is None else np.asarray(log_pl, dtype=float)
+    if (pl is None) == (log_pl is None):
+        raise EBFError("pass the model either as pl or as log_pl (exactly one of them)")
+    a = _log_l(log_l)
+    lp = log_likelihoods(pl) if log_pl is None else _log_l(log_pl)
     if lp.ndim != 3 or lp.shape[0] != a.shape[-1]:
         raise LikelihoodError(f"the model must have shape (|Θ| = {a.shape[-1]}, |Θ_u|, |Θ_z|), got {lp.shape}")
     post = a[..., None, None, :] + np.moveaxis(lp, 0, -1)  # (..., A, Z, C)
@@ -243,31 +403,61 @@ def gbt_expected_gain(log_l, pl=None, *, log_pl=None, base: float | None = 2) ->
     return gbt_pignistic_entropy(a, base=base)[..., None] - expected
 
 
-def choose_action(gains, performed=()) -> int:
+def choose_action(gains: Sequence[float] | np.ndarray, performed: Sequence[int] = ()) -> int:
     """u* = argmax over the actions not yet performed of I(u) (Eq. 5.6–5.8); ties -> the first.
+
+    Parameters
+    ----------
+    gains : array (|Θ_u|,)
+        Expected gain of every action (finite).
+    performed : sequence of int
+        Actions already performed (excluded).
+
+    Returns
+    -------
+    int
+        The chosen action.
 
     Raises
     ------
+    ShapeError
+        Gains not a finite 1-d array.
+    SubsetError
+        A performed action out of range.
     EBFError
         If every action has been performed.
     """
-    g = np.asarray(gains, dtype=float).copy()
+    g = as_finite_array(gains, "gains", ndim=1).copy()
     done = np.zeros(g.size, dtype=bool)
-    done[np.asarray(list(performed), dtype=np.int64)] = True
+    done[check_index(np.asarray(list(performed), dtype=np.int64), g.size, "performed")] = True
     if done.all():
         raise EBFError("every action has been performed; nothing is left to choose (Θ_{u;t} is empty)")
     g[done] = -np.inf
     return int(np.argmax(g))
 
 
-def ranking_agreement(reference, other) -> dict:
+def ranking_agreement(reference: Sequence[float] | np.ndarray, other: Sequence[float] | np.ndarray) -> dict[str, Any]:
     """How well the gains ``other`` rank the actions like ``reference`` does (one problem).
 
-    Returns ``{"top1": bool, "spearman": float, "regret": float}``: whether both pick the same best
-    action, Spearman's rank correlation of the two gain vectors (ordinal ranks), and the reference
-    gain lost by following ``other`` (reference max − reference gain of other's choice).
+    Parameters
+    ----------
+    reference, other : arrays (n,), n ≥ 2
+        Two gain vectors of the same actions (e.g. exact and approximated gains).
+
+    Returns
+    -------
+    dict
+        ``{"top1": bool, "spearman": float, "regret": float}``: whether both pick the same best
+        action, Spearman's rank correlation of the two gain vectors (ordinal ranks, in [−1, 1]),
+        and the reference gain lost by following ``other`` (reference max − reference gain of
+        other's choice, ≥ 0).
+
+    Raises
+    ------
+    ShapeError
+        Vectors of different lengths, shorter than 2, or not finite.
     """
-    a, b = np.asarray(reference, dtype=float), np.asarray(other, dtype=float)
+    a, b = as_finite_array(reference, "reference", ndim=1), as_finite_array(other, "other", ndim=1)
     if a.shape != b.shape or a.ndim != 1 or a.size < 2:
         raise ShapeError("need two finite gain vectors of the same length >= 2")
     ra, rb = np.argsort(np.argsort(a)), np.argsort(np.argsort(b))

@@ -39,7 +39,7 @@ import numpy as np
 from ..errors import AccuracyError, EBFError, FrameTooLargeError, MassError, OptionError, ShapeError, SubsetError
 from ..frame import Frame, popcount
 from ..mass import MassFunction, as_frame
-from ..validation import as_probability_vector, check_option, check_real
+from ..validation import as_finite_array, as_probability_vector, check_option, check_real
 
 __all__ = [
     "ml_estimate", "laplace", "idm", "goodman_intervals", "lower_probabilities",
@@ -82,10 +82,27 @@ def _exact_counts(n: np.ndarray) -> bool:
     return np.issubdtype(n.dtype, np.integer)
 
 
-def ml_estimate(frame: Frame | str, counts) -> MassFunction:
+def ml_estimate(frame: Frame | str, counts: Sequence[float] | np.ndarray) -> MassFunction:
     """Maximum likelihood: P(x_i | n) = n_i / n as a Bayesian mass function (Eq. 5.19).
 
-    Exact (Fractions) for integer counts. Raises if there are no observations at all.
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+
+    Returns
+    -------
+    MassFunction
+        Bayesian; exact (Fractions) for integer counts.
+
+    Raises
+    ------
+    MassError
+        No observations at all (n = 0).
+    ShapeError
+        Counts of the wrong shape, negative or not finite.
     """
     frame = as_frame(frame)
     n = _counts(frame, counts)
@@ -97,8 +114,30 @@ def ml_estimate(frame: Frame | str, counts) -> MassFunction:
     return MassFunction.bayesian(frame, n / n.sum())
 
 
-def laplace(frame: Frame | str, counts, s=1) -> MassFunction:
-    """Laplace (additive) smoothing: P(x_i | n) = (n_i + s) / (n + s·d) (Eq. 5.20), s > 0."""
+def laplace(frame: Frame | str, counts: Sequence[float] | np.ndarray, s: float | Fraction = 1) -> MassFunction:
+    """Laplace (additive) smoothing: P(x_i | n) = (n_i + s) / (n + s·d) (Eq. 5.20).
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+    s : float or Fraction
+        The pseudo-count added to every element, > 0.
+
+    Returns
+    -------
+    MassFunction
+        Bayesian; exact for integer counts and an int/Fraction ``s``.
+
+    Raises
+    ------
+    ShapeError
+        Invalid counts.
+    EBFError
+        ``s`` not a number > 0.
+    """
     frame = as_frame(frame)
     n = _counts(frame, counts)
     s = _smoothing(s)
@@ -108,10 +147,31 @@ def laplace(frame: Frame | str, counts, s=1) -> MassFunction:
     return MassFunction.bayesian(frame, (n + s) / (total + s * d))
 
 
-def idm(frame: Frame | str, counts, s=1) -> MassFunction:
+def idm(frame: Frame | str, counts: Sequence[float] | np.ndarray, s: float | Fraction = 1) -> MassFunction:
     """Imprecise Dirichlet Model: m(x_i) = n_i / (n + s), m(Θ) = s / (n + s) (Eq. 5.21–5.24).
 
     Its bel and pl of singletons are Walley's lower and upper probabilities (5.21–5.22).
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+    s : float or Fraction
+        Walley's prior strength, > 0.
+
+    Returns
+    -------
+    MassFunction
+        Focal sets: the observed singletons and Θ; exact for integer counts and int/Fraction ``s``.
+
+    Raises
+    ------
+    ShapeError
+        Invalid counts.
+    EBFError
+        ``s`` not a number > 0.
     """
     frame = as_frame(frame)
     n = _counts(frame, counts)
@@ -136,13 +196,35 @@ def _chi2_quantile(alpha: float, d: int, quantile: str) -> float:
     raise OptionError(f"quantile must be 'goodman' (order 1 − α/d, Goodman 1965) or 'thesis' (order 1 − α), got {quantile!r}")
 
 
-def goodman_intervals(counts, alpha: float = 0.05, quantile: str = "goodman") -> tuple[np.ndarray, np.ndarray]:
+def goodman_intervals(counts: np.ndarray, alpha: float = 0.05, quantile: str = "goodman") -> tuple[np.ndarray, np.ndarray]:
     """Goodman's simultaneous confidence intervals [P⁻(x_i), P⁺(x_i)] (Eq. 5.27–5.29).
 
     P^∓(x_i) = (a + 2n_i ∓ √Δ_i) / (2(n + a)), Δ_i = a (a + 4 n_i (n − n_i) / n), with ``a``
     the χ²₁ quantile of order 1 − α/d (``quantile="goodman"``) or 1 − α (``"thesis"``); see the
-    module docstring. For n = 0 the intervals are [0, 1]. ``counts`` may be a batch of shape
-    (..., d): every row gets its own intervals (vectorised).
+    module docstring. For n = 0 the intervals are [0, 1].
+
+    Parameters
+    ----------
+    counts : array (..., d)
+        Counts; a batch gets one set of intervals per row (vectorised).
+    alpha : float
+        Confidence level parameter in (0, 1).
+    quantile : {"goodman", "thesis"}
+        Which χ² quantile.
+
+    Returns
+    -------
+    (lower, upper) : arrays of the shape of ``counts``
+        0 ≤ lower ≤ n_i/n ≤ upper ≤ 1.
+
+    Raises
+    ------
+    ShapeError
+        Invalid counts.
+    OptionError
+        An unknown ``quantile``.
+    EBFError
+        ``alpha`` outside (0, 1).
     """
     n = _count_array(counts).astype(float)
     total, d = n.sum(axis=-1, keepdims=True), n.shape[-1]
@@ -162,8 +244,28 @@ def lower_probabilities(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     For probability intervals the lower probability of a set is
     P⁻(X) = max(Σ_{x∈X} P⁻(x), 1 − Σ_{x∉X} P⁺(x)) (de Campos, Huete and Moral 1994), the bound
     Denœux (2006) uses in constraint (5.31).
+
+    Parameters
+    ----------
+    lower, upper : arrays (d,)
+        Singleton bounds in [0, 1] with lower ≤ upper (e.g. :func:`goodman_intervals`).
+
+    Returns
+    -------
+    numpy.ndarray
+        P⁻ of all 2^d subsets, indexed by mask, in [0, 1].
+
+    Raises
+    ------
+    ShapeError
+        Mismatched or non-finite bounds, or bounds outside [0, 1] / lower > upper.
+    FrameTooLargeError
+        d > 20 (2^d values).
     """
-    lo, up = np.asarray(lower, float), np.asarray(upper, float)
+    lo = as_finite_array(lower, "lower", ndim=1)
+    up = as_finite_array(upper, "upper", shape=lo.shape)
+    if lo.size == 0 or (lo < 0).any() or (up > 1).any() or (lo > up).any():
+        raise ShapeError("lower and upper must be non-empty bounds with 0 <= lower <= upper <= 1")
     d = lo.size
     if d > MAX_LP_ELEMENTS + 6:
         raise FrameTooLargeError(f"lower probabilities of all 2^{d} sets are too many (limit d <= {MAX_LP_ELEMENTS + 6}); "
@@ -183,13 +285,37 @@ def _clean(frame: Frame, masks: np.ndarray, masses: np.ndarray) -> MassFunction:
     return MassFunction.from_arrays(frame, masks, masses / masses.sum())
 
 
-def belmax(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+def belmax(frame: Frame | str, counts: Sequence[float] | np.ndarray, alpha: float = 0.05,
+           quantile: str = "goodman") -> MassFunction:
     """Denœux's BelMax: the belief function maximizing Σ_X bel(X) subject to bel ≤ P⁻ (Eq. 5.30–5.33).
 
     Solved exactly as a linear program over the masses of all non-empty subsets with
     ``scipy.optimize.linprog`` (HiGHS). The objective Σ_X bel(X) = Σ_A m(A)·2^{d−|A|}, because A
     contributes to every superset. The lower probabilities of all sets come from
-    :func:`lower_probabilities` of Goodman's intervals. Feasible frames: d ≤ 14.
+    :func:`lower_probabilities` of Goodman's intervals.
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+    alpha : float
+        Goodman's confidence parameter in (0, 1).
+    quantile : {"goodman", "thesis"}
+        Which χ² quantile (module docstring).
+
+    Returns
+    -------
+    MassFunction
+        Normalized, float masses.
+
+    Raises
+    ------
+    FrameTooLargeError
+        d > 14 (use :func:`belmax_ordered`).
+    AccuracyError
+        The LP solver failed.
     """
     from scipy.optimize import linprog
 
@@ -230,12 +356,34 @@ def _interval_lower(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
     return np.where(i <= k, P, 0.0)
 
 
-def belmax_ordered(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+def belmax_ordered(frame: Frame | str, counts: Sequence[float] | np.ndarray, alpha: float = 0.05,
+                   quantile: str = "goodman") -> MassFunction:
     """BelMax* for an ordered frame x_1 < … < x_d: only intervals X_{i:k} are focal (Eq. 5.34–5.35).
 
     m(X_{i:k}) = P⁻_{i:k} − P⁻_{i+1:k} − P⁻_{i:k−1} + P⁻_{i+1:k−1} (with the terms of empty
     intervals 0), the closed-form solution of the BelMax LP restricted to d(d+1)/2 interval focal
     sets. Linear algebra on a (d, d) table: d = 100 is instant.
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+    alpha : float
+        Goodman's confidence parameter in (0, 1).
+    quantile : {"goodman", "thesis"}
+        Which χ² quantile.
+
+    Returns
+    -------
+    MassFunction
+        Normalized, with interval focal sets.
+
+    Raises
+    ------
+    ShapeError, OptionError, EBFError
+        Invalid counts, quantile or alpha.
     """
     frame = as_frame(frame)
     n = _counts(frame, counts)
@@ -357,11 +505,35 @@ def isopignistic_consonant(frame: Frame | str, probabilities: Sequence[Any] | Ma
     return MassFunction.from_possibility(frame, list(possibility_of(probs)))
 
 
-def mcd(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
+def mcd(frame: Frame | str, counts: Sequence[float] | np.ndarray, alpha: float = 0.05,
+        quantile: str = "goodman") -> MassFunction:
     """Most committed dominating consonant function, exact (Eq. 5.40–5.41).
 
     poss*(x_i) = max_{P ∈ S(n)} Σ_k min(P(x_i), P(x_k)): with auxiliary t_k ≤ P(x_i), t_k ≤ P(x_k)
     this is a linear program in 2d variables (P inside Goodman's box, Σ P = 1), one per element.
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+    alpha : float
+        Goodman's confidence parameter in (0, 1).
+    quantile : {"goodman", "thesis"}
+        Which χ² quantile.
+
+    Returns
+    -------
+    MassFunction
+        Consonant (nested focal sets).
+
+    Raises
+    ------
+    AccuracyError
+        An LP solver failure.
+    ShapeError, OptionError, EBFError
+        Invalid counts, quantile or alpha.
     """
     frame = as_frame(frame)
     n = _counts(frame, counts)
@@ -393,25 +565,75 @@ def _mcd_possibility(lo: np.ndarray, up: np.ndarray) -> np.ndarray:
     return poss
 
 
-def mcd_approx(frame: Frame | str, counts, alpha: float = 0.05, quantile: str = "goodman") -> MassFunction:
-    """MCD*, the upper bound poss~*(x_i) = min(1, Σ_k min(P⁺(x_i), P⁺(x_k))) of poss* (Eq. 5.42)."""
+def mcd_approx(frame: Frame | str, counts: Sequence[float] | np.ndarray, alpha: float = 0.05,
+               quantile: str = "goodman") -> MassFunction:
+    """MCD*, the upper bound poss~*(x_i) = min(1, Σ_k min(P⁺(x_i), P⁺(x_k))) of poss* (Eq. 5.42).
+
+    Parameters
+    ----------
+    frame : Frame or str
+        The frame Θ = {x_1, …, x_d}.
+    counts : array (d,)
+        Non-negative counts n_i of the sample, frame order (integers give exact Fraction results).
+    alpha : float
+        Goodman's confidence parameter in (0, 1).
+    quantile : {"goodman", "thesis"}
+        Which χ² quantile.
+
+    Returns
+    -------
+    MassFunction
+        Consonant; its possibilities dominate those of :func:`mcd`.
+
+    Raises
+    ------
+    ShapeError, OptionError, EBFError
+        Invalid counts, quantile or alpha.
+    """
     frame = as_frame(frame)
     n = _counts(frame, counts)
     _, up = goodman_intervals(n, alpha, quantile)
     return MassFunction.from_possibility(frame, list(np.minimum(1.0, _min_sums(up))))
 
 
-def singleton_plausibilities(method: str, counts, alpha: float = 0.05, s=1, quantile: str = "goodman",
-                             empty: str = "raise") -> np.ndarray:
+def singleton_plausibilities(method: str, counts: np.ndarray, alpha: float = 0.05, s: float = 1,
+                             quantile: str = "goodman", empty: str = "raise") -> np.ndarray:
     """pl({x_i}) of a construction without building the mass function — what classification needs.
 
-    ``method`` in ``"ml"``, ``"laplace"``, ``"idm"``, ``"belmax_ordered"``, ``"mcd_approx"``. Linear or
-    quadratic in d, so d = 100 (or more) is cheap. ``counts`` may be a batch (..., d) — e.g. the
-    class × action × feature histograms of Sect. 5.5 — and then every row is done at once.
+    Linear or quadratic in d, so d = 100 (or more) is cheap. These are the likelihoods that the
+    naive-Bayes model of Eq. (5.43) and the sensorimotor model of Eq. (5.4) are built from.
 
-    ``empty`` says what ML does with a row without observations (5.19 is undefined there):
-    ``"raise"`` or ``"uniform"`` (1/d, the no-information answer of a probabilist). The other
-    methods are defined at n = 0 (Laplace uniform, IDM, BelMax* and MCD* vacuous).
+    Parameters
+    ----------
+    method : {"ml", "laplace", "idm", "belmax_ordered", "mcd_approx"}
+        The construction (Eq. 5.19, 5.20, 5.21–5.24, 5.34–5.35, 5.42).
+    counts : array (..., d)
+        Counts; a batch — e.g. the class × action × feature histograms of Sect. 5.5 — is done
+        row by row at once.
+    alpha : float
+        Goodman's parameter for BelMax* and MCD*.
+    s : float
+        Smoothing of Laplace and IDM, > 0.
+    quantile : {"goodman", "thesis"}
+        Which χ² quantile.
+    empty : {"raise", "uniform"}
+        What ML does with a row without observations (5.19 is undefined there): raise, or 1/d
+        (the no-information answer of a probabilist). The other methods are defined at n = 0
+        (Laplace uniform, IDM, BelMax* and MCD* vacuous).
+
+    Returns
+    -------
+    numpy.ndarray
+        pl({x_i}) ∈ [0, 1] of the shape of ``counts``.
+
+    Raises
+    ------
+    OptionError
+        An unknown ``method``, ``quantile`` or ``empty``.
+    MassError
+        ML on a row without observations with ``empty="raise"``.
+    ShapeError
+        Invalid counts.
     """
     check_option(method, ("ml", "laplace", "idm", "belmax_ordered", "mcd_approx"), "method")
     check_option(empty, ("raise", "uniform"), "empty")
