@@ -62,7 +62,10 @@ STRATEGIES = ("information_gain", "random", "fixed")
 
 
 def _int_array(a: Any, name: str, ndim: int) -> np.ndarray:
-    arr = np.asarray(a)
+    try:
+        arr = np.asarray(a)
+    except (TypeError, ValueError) as err:  # ragged nesting
+        raise ShapeError(f"{name} must be a rectangular integer array: {err}") from None
     if arr.dtype == bool or arr.dtype.kind not in "iu":
         raise ShapeError(f"{name} must be an integer array, got dtype {arr.dtype}")
     if arr.ndim != ndim:

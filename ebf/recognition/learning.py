@@ -53,7 +53,10 @@ MAX_LP_ELEMENTS = 14
 
 def _count_array(counts: Any) -> np.ndarray:
     """Counts as a numeric array (..., d), d ≥ 1, finite and non-negative; integer dtype kept (exact results)."""
-    n = np.asarray(counts)
+    try:
+        n = np.asarray(counts)
+    except (TypeError, ValueError) as err:  # ragged nesting
+        raise ShapeError(f"counts must be a rectangular array of numbers: {err}") from None
     if n.dtype == bool or n.dtype.kind not in "iuf":
         raise ShapeError(f"counts must be non-negative numbers, got dtype {n.dtype}")
     if n.ndim == 0 or n.shape[-1] == 0:
