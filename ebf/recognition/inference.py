@@ -53,7 +53,7 @@ __all__ = [
     "update_exact", "update_sampled", "importance_sampling_combination",
     "importance_sampling_posteriors",
     "gbt_log_normalizer", "gbt_log_pignistic", "gbt_pignistic", "gbt_pignistic_entropy", "gbt_decision",
-    "log_likelihoods", "MAX_CLOSED_FORM_ELEMENTS",
+    "log_likelihoods", "as_log_likelihoods", "MAX_CLOSED_FORM_ELEMENTS",
 ]
 
 
@@ -266,8 +266,28 @@ def log_likelihoods(pl: np.ndarray) -> np.ndarray:
         return np.log(P)
 
 
-def _as_log(log_l: Any) -> np.ndarray:
-    raw = np.asarray(log_l)
+def as_log_likelihoods(log_l: Any) -> np.ndarray:
+    """Validate log-likelihoods log L(x) (values ≤ 0, −inf for L = 0) of one or many GBT beliefs.
+
+    Parameters
+    ----------
+    log_l : array_like (..., |Θ|)
+        log L(x), |Θ| ≥ 1 on the last axis.
+
+    Returns
+    -------
+    numpy.ndarray
+        A float array, clipped to ≤ 0 (rounding of +1e-12 and below is accepted).
+
+    Raises
+    ------
+    LikelihoodError
+        Non-numeric values, NaN, positive values, a scalar or an empty last axis.
+    """
+    try:
+        raw = np.asarray(log_l)
+    except (TypeError, ValueError) as err:  # ragged nesting
+        raise LikelihoodError(f"log-likelihoods must be a rectangular array of numbers: {err}") from None
     if raw.dtype == bool or raw.dtype.kind not in "iuf":
         raise LikelihoodError(f"log-likelihoods must be real numbers, got dtype {raw.dtype}")
     a = raw.astype(float)
@@ -305,7 +325,7 @@ def gbt_log_normalizer(log_l: np.ndarray) -> np.ndarray:
     LikelihoodError
         NaN, positive values, or a scalar.
     """
-    a = _as_log(log_l)
+    a = as_log_likelihoods(log_l)
     with np.errstate(divide="ignore"):
         log1m = np.log1p(-np.exp(a))
     cum = np.cumsum(log1m, axis=-1)
@@ -353,7 +373,7 @@ def gbt_log_pignistic(log_l: np.ndarray, log_normalizer: np.ndarray | None = Non
     LikelihoodError
         Invalid log-likelihoods.
     """
-    a = _as_log(log_l)
+    a = as_log_likelihoods(log_l)
     n = a.shape[-1]
     if n > MAX_CLOSED_FORM_ELEMENTS:
         raise FrameTooLargeError(f"the closed-form BetP of a GBT belief costs |Θ|² = {n}² terms; it is limited to "

@@ -39,22 +39,13 @@ from scipy.special import logsumexp
 
 from ..errors import EBFError, FrameMismatchError, LikelihoodError, ShapeError, TotalConflictError
 from ..frame import masks_to_bool
-from .inference import gbt_log_normalizer, gbt_pignistic_entropy, log_likelihoods, update_exact
+from .inference import as_log_likelihoods, gbt_log_normalizer, gbt_pignistic_entropy, log_likelihoods, update_exact
 from ..samples import empirical_mass_function, quantized_focal_sets
 from ..mass import MassFunction
 from ..samples import unique_rows
 from ..uncertainty import pignistic_entropy
 from ..validation import as_finite_array, as_likelihoods, check_count, check_index, check_rng
 
-
-def _log_l(a: Any) -> np.ndarray:
-    raw = np.asarray(a)
-    if raw.dtype == bool or raw.dtype.kind not in "iuf":
-        raise LikelihoodError(f"log-likelihoods must be real numbers, got dtype {raw.dtype}")
-    arr = raw.astype(float)
-    if arr.ndim == 0 or arr.shape[-1] == 0 or np.isnan(arr).any() or (arr > 1e-12).any():
-        raise LikelihoodError("log-likelihoods must be an array (..., |Θ|) of values <= 0 (no NaN)")
-    return np.minimum(arr, 0.0)
 
 __all__ = [
     "feature_plausibility", "feature_distribution", "feature_distribution_exact", "feature_distribution_sampled",
@@ -389,8 +380,8 @@ def gbt_expected_gain(log_l: np.ndarray, pl: np.ndarray | None = None, *, log_pl
     """
     if (pl is None) == (log_pl is None):
         raise EBFError("pass the model either as pl or as log_pl (exactly one of them)")
-    a = _log_l(log_l)
-    lp = log_likelihoods(pl) if log_pl is None else _log_l(log_pl)
+    a = as_log_likelihoods(log_l)
+    lp = log_likelihoods(pl) if log_pl is None else as_log_likelihoods(log_pl)
     if lp.ndim != 3 or lp.shape[0] != a.shape[-1]:
         raise LikelihoodError(f"the model must have shape (|Θ| = {a.shape[-1]}, |Θ_u|, |Θ_z|), got {lp.shape}")
     post = a[..., None, None, :] + np.moveaxis(lp, 0, -1)  # (..., A, Z, C)

@@ -36,7 +36,7 @@ COVERS = {
         "isopignistic_consonant", "possibility_of", "mcd", "mcd_approx", "singleton_plausibilities",
         "update_exact", "update_sampled", "importance_sampling_combination", "importance_sampling_posteriors",
         "gbt_log_normalizer", "gbt_log_pignistic", "gbt_pignistic", "gbt_pignistic_entropy", "gbt_decision",
-        "log_likelihoods",
+        "log_likelihoods", "as_log_likelihoods",
         "feature_plausibility", "feature_distribution", "feature_distribution_exact", "feature_distribution_sampled",
         "expected_gain", "expected_gain_sampled", "gbt_expected_gain", "choose_action", "ranking_agreement",
         "RecognitionData", "sensorimotor_model", "sensorimotor_histograms", "RecognitionRun", "recognize",
@@ -186,6 +186,7 @@ def test_gbt_closed_forms_equal_the_brute_force_gbt(L, batch):
     assert np.allclose(H, Hb, atol=1e-8) and np.all(H >= 0) and np.all(H <= np.log2(L.size) + 1e-12)
     assert np.all(ebf.recognition.gbt_decision(A) == np.argmax(L))
     assert np.array_equal(ebf.recognition.log_likelihoods(L), a)
+    assert np.array_equal(ebf.recognition.as_log_likelihoods(a), a)
 
 
 @fuzz
@@ -193,7 +194,7 @@ def test_gbt_closed_forms_equal_the_brute_force_gbt(L, batch):
 def test_gbt_closed_forms_reject_invalid_log_likelihoods(bad):
     arg = [0.0, -1.0, bad] if isinstance(bad, float) else bad
     for fn in (ebf.recognition.gbt_log_normalizer, ebf.recognition.gbt_log_pignistic, ebf.recognition.gbt_pignistic,
-               ebf.recognition.gbt_pignistic_entropy):
+               ebf.recognition.gbt_pignistic_entropy, ebf.recognition.as_log_likelihoods):
         _rejects(fn, arg)
     if not (isinstance(bad, float) and bad in (0.5, np.inf)):
         _rejects(ebf.recognition.gbt_decision, arg)
