@@ -196,3 +196,15 @@ def test_blocked_quadrature_equals_the_unblocked_one(monkeypatch):
     whole = I.gbt_log_pignistic(a)
     monkeypatch.setattr(I, "_BLOCK", 50)  # one node per block
     assert np.allclose(I.gbt_log_pignistic(a), whole, atol=1e-13)
+
+
+def test_closed_form_pignistic_where_the_node_products_underflow():
+    """Large |Θ| with L near 1: Π(1 − L(1 − t)) ≈ t^|Θ| underflows at small nodes (the log-space branch)."""
+    n = 900
+    a = np.full(n, np.log(0.999))
+    p = ebf.recognition.gbt_pignistic(a)
+    assert np.allclose(p, 1 / n, rtol=1e-12)  # equal likelihoods: uniform BetP
+    b = a.copy()
+    b[0] = np.log(0.5)
+    q = ebf.recognition.gbt_pignistic(b)
+    assert q.sum() == pytest.approx(1) and q[0] < q[1] and np.allclose(q[1:], q[1])
