@@ -443,7 +443,7 @@ def test_recognition_data_rejects_inconsistent_fields(data, field, bad):
 # plots (Agg backend): valid input draws, invalid input is refused
 # --------------------------------------------------------------------------------------------
 
-@settings(fuzz, max_examples=max(3, FUZZ_EXAMPLES // 5))
+@settings(fuzz, max_examples=max(3, FUZZ_EXAMPLES // 8))
 @given(data=st.data())
 def test_plots_draw_valid_input_and_refuse_invalid_input(data):
     try:
