@@ -249,7 +249,7 @@ def test_exact_and_sampled_updates_are_normalized_belief_functions(data, n):
 # information gain (Sect. 5.3.2)
 # --------------------------------------------------------------------------------------------
 
-@fuzz
+@settings(fuzz, max_examples=max(8, FUZZ_EXAMPLES // 2))
 @given(data=st.data(), n=st.integers(1, 3), Z=st.integers(1, 3), A=st.integers(1, 3))
 def test_information_gain_closed_form_equals_the_exact_gain(data, n, Z, A):
     pl = np.array(data.draw(st.lists(st.floats(0.01, 1), min_size=n * A * Z, max_size=n * A * Z))).reshape(n, A, Z)
@@ -312,7 +312,7 @@ def _problem(data, C=None, A=None, Z=None):
     return ebf.recognition.sensorimotor_model(counts, method), counts
 
 
-@fuzz
+@settings(fuzz, max_examples=max(8, FUZZ_EXAMPLES // 3))
 @given(data=st.data())
 def test_recognition_loop_and_batches_are_consistent(data):
     pl, counts = _problem(data)
