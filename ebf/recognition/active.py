@@ -864,7 +864,9 @@ def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds
     For every fold: the model from ``sample_count`` samples per class of the other folds
     (:func:`sensorimotor_histograms`, :func:`sensorimotor_model`), then :func:`recognition_curves`
     of the fold's images with ``strategy`` and no stopping rule. Ties of the decision (t = 0) are
-    broken at random.
+    broken at random. The models are drawn from a child stream of ``rng`` of their own, so that runs
+    of different strategies with the same seed use the same models (their per-image differences are
+    paired).
 
     Parameters
     ----------
@@ -920,15 +922,19 @@ def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds
         chosen[check_index(np.atleast_1d(np.asarray(items)), N, "items")] = True
     out = {"entropy": np.zeros((N, T + 1)), "correct": np.zeros((N, T + 1), dtype=bool),
            "actions": np.zeros((N, T), dtype=np.int64)}
+    # two streams: the models depend on the seed alone, not on what the strategy draws, so that
+    # strategies run with the same seed are compared on the same models (paired comparisons)
+    model_rng, run_rng = rng.spawn(2)
     for f in np.unique(folds):
         train, test = np.flatnonzero(folds != f), np.flatnonzero((folds == f) & chosen)
         if test.size == 0:
             continue
-        counts = sensorimotor_histograms(data.labels, data.grid_features, data.grid_actions, sample_count, rng,
+        counts = sensorimotor_histograms(data.labels, data.grid_features, data.grid_actions, sample_count, model_rng,
                                          n_classes=data.n_classes, n_actions=data.n_actions,
                                          n_features=data.n_features, images=train)
         pl = sensorimotor_model(counts, method, alpha=alpha)
-        cur = recognition_curves(pl, data.action_features[test], strategy=strategy, rng=rng, max_actions=T, order=order)
+        cur = recognition_curves(pl, data.action_features[test], strategy=strategy, rng=run_rng, max_actions=T,
+                                 order=order)
         out["entropy"][test] = cur["entropy"]
         out["correct"][test] = cur["decision"] == data.labels[test, None]
         out["actions"][test] = cur["actions"]

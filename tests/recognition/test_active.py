@@ -251,13 +251,27 @@ def test_evaluate_curves_agree_with_recognition_curves_per_fold():
                                               max_actions=4, order=[4, 3, 2, 1])
         assert out["entropy"].shape == (labels.size, 5) and out["correct"].shape == (labels.size, 5)
         assert np.allclose(out["entropy"][:, 0], np.log2(C))  # vacuous start
-        # by hand for fold 0 (same random stream: histograms of fold 0 come first)
-        r = np.random.default_rng(3)
+        # by hand for fold 0 (the models from the first child stream, the runs from the second)
+        model_rng, run_rng = np.random.default_rng(3).spawn(2)
         train, test = np.flatnonzero(folds != 0), np.flatnonzero(folds == 0)
-        counts = ebf.recognition.sensorimotor_histograms(labels, gf, np.arange(P) % A, 200, r, n_classes=C, n_actions=A,
-                                                         n_features=Z, images=train)
+        counts = ebf.recognition.sensorimotor_histograms(labels, gf, np.arange(P) % A, 200, model_rng, n_classes=C,
+                                                         n_actions=A, n_features=Z, images=train)
         pl = ebf.recognition.sensorimotor_model(counts, "idm")
-        cur = ebf.recognition.recognition_curves(pl, gf[test, :A], strategy=strategy, rng=r, max_actions=4,
+        cur = ebf.recognition.recognition_curves(pl, gf[test, :A], strategy=strategy, rng=run_rng, max_actions=4,
                                                  order=[4, 3, 2, 1])
         assert np.allclose(out["entropy"][test], cur["entropy"])
         assert np.array_equal(out["correct"][test], cur["decision"] == labels[test, None])
+
+
+def test_evaluate_curves_strategies_with_one_seed_share_their_models():
+    """After all actions the belief does not depend on the order (Sect. 5.5.5) — if the models are the same."""
+    rng = np.random.default_rng(13)
+    C, A, Z, per, P = 3, 4, 5, 6, 10
+    labels = np.repeat(np.arange(C), per)
+    gf = (rng.integers(0, 3, size=(labels.size, P)) + labels[:, None]) % Z
+    data = ebf.recognition.RecognitionData(labels=labels, grid_features=gf, grid_actions=np.arange(P) % A,
+                                           action_features=gf[:, :A], n_features=Z)
+    folds = ebf.recognition.stratified_folds(labels, 3, np.random.default_rng(1))
+    ends = [ebf.recognition.evaluate_curves(data, "idm", 100, folds, np.random.default_rng(5), strategy=s)["entropy"][:, -1]
+            for s in ebf.recognition.STRATEGIES]
+    assert np.allclose(ends[0], ends[1], atol=1e-12) and np.allclose(ends[0], ends[2], atol=1e-12)
