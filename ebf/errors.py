@@ -5,28 +5,28 @@ Every error a user can cause is a subclass of :class:`EBFError`, itself a
 failure has one subclass, used the same way everywhere (the checks themselves live in
 :mod:`ebf.validation`):
 
-==========================  ===============================================================
-:class:`FrameError`         a malformed frame (empty, duplicate or unhashable labels), or a
-                            frame size that is not a non-negative integer
-:class:`SubsetError`        a subset or element index that does not exist on the frame, or
-                            masks that are not non-negative integers
-:class:`MassError`          masses or weights that are not real numbers (bools, strings,
-                            complex), negative, NaN/inf or do not sum to 1; a non-MassFunction
-                            where a mass function is needed
-:class:`FrameMismatchError` belief functions on different frames combined or compared
-:class:`TotalConflictError` flatly contradictory evidence: a normalized result is undefined
-:class:`DogmaticError`      an operation needing m(Θ) > 0 got a dogmatic mass function
-:class:`LikelihoodError`    likelihoods outside [0, 1], NaN, or of the wrong shape
-:class:`FrameTooLargeError` a dense 2^n representation would not fit in memory
-:class:`AccuracyError`      floating point cannot give a trustworthy answer (underflow, overflow,
-                            near-total conflict); the message names the exact alternative
-:class:`OptionError`        an unknown ``method=``/``strategy=``/``rule=`` ... string
-:class:`ShapeError`         an array argument of the wrong shape, dtype, or with NaN/inf entries
-                            (or zeros where the operation divides by them)
-:class:`RandomStateError`   a missing or wrong random generator (pass ``np.random.default_rng(seed)``)
-:class:`ParameterError`     a scalar parameter (a count, a rate, a logarithm's base) that is not a
-                            number of the right kind or lies outside its range
-==========================  ===============================================================
+==============================  ===============================================================
+:class:`FrameError`             a malformed frame (empty, duplicate or unhashable labels), or a
+                                frame size that is not a non-negative integer
+:class:`SubsetError`            a subset or element index that does not exist on the frame, or
+                                masks that are not non-negative integers
+:class:`MassError`              masses or weights that are not real numbers (bools, strings,
+                                complex), negative, NaN/inf or do not sum to 1; a non-MassFunction
+                                where a mass function is needed
+:class:`FrameMismatchError`     belief functions on different frames combined or compared
+:class:`TotalConflictError`     flatly contradictory evidence: a normalized result is undefined
+:class:`DogmaticError`          an operation needing m(Θ) > 0 got a dogmatic mass function
+:class:`LikelihoodError`        likelihoods outside [0, 1], NaN, or of the wrong shape
+:class:`FrameTooLargeError`     a dense 2^n representation would not fit in memory
+:class:`AccuracyError`          floating point cannot give a trustworthy answer (underflow, overflow,
+                                near-total conflict); the message names the exact alternative
+:class:`OptionError`            an unknown ``method=``/``strategy=``/``rule=`` ... string
+:class:`ShapeError`             an array argument of the wrong shape, dtype, or with NaN/inf entries
+                                (or zeros where the operation divides by them)
+:class:`RandomStateError`       a missing or wrong random generator (pass ``np.random.default_rng(seed)``)
+:class:`ParameterError`         a scalar parameter (a count, a rate, a logarithm's base) that is not a
+                                number of the right kind or lies outside its range
+==============================  ===============================================================
 
 Who raises what
 ---------------

@@ -20,7 +20,7 @@ Three ways to do one update are provided, and they agree (tests/test_inference.p
   — the case of every experiment in the thesis — the posterior after t features is itself a GBT
   belief, of the product of all likelihoods L(x) = Π_i pl[x, u_i](z_i) (Eq. 2.77–2.78). Its
   normalizer and pignistic probabilities have closed forms that cost O(|Θ|²) and never build a
-  mass function, so exact inference is cheap for any |Θ|:
+  mass function, so exact inference is cheap for any |Θ|::
 
       η⁻¹ = 1 − Π_x (1 − L(x)) = Σ_x L(x) Π_{y<x} (1 − L(y))           (telescoping; every term ≥ 0)
       BetP(x) = η L(x) E[1 / (1 + S_x)],  S_x = Σ_{y≠x} Bernoulli(L(y))
