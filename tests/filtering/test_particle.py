@@ -1,11 +1,6 @@
 """The evidential particle filter (Sect. 3.4-3.5) against the exact evidential filter (Sect. 3.3).
 
-Tolerances come from the sample size. For K i.i.d. draws from a distribution on s outcomes the
-total variation distance TV of the empirical distribution satisfies E[TV] <= sqrt(s/K)/2, and TV
-changes by at most 1/K when one draw changes, so by McDiarmid's inequality
-P(TV > sqrt(s/K)/2 + sqrt(log(1/δ)/(2K))) <= δ. We use δ = 1e-9 (`tv_bound`). Resampled sets are
-not i.i.d.; there the bound gets a factor for the importance-weight spread (stated in each test).
-Seeds are fixed, so every test is deterministic.
+Tolerances: see tests/sample_oracles.py. Seeds are fixed, so every test is deterministic.
 """
 
 from collections import Counter
@@ -36,22 +31,7 @@ from ebf.filtering.bayes_particle import bpf_correct, bpf_predict, bpf_update, p
 from ebf.filtering.exact import bayes_correct, bayes_predict
 
 
-tv_bound = ebf.total_variation_bound
-
-
-def tv(samples: np.ndarray, exact: ebf.MassFunction) -> float:
-    """Total variation by its definition, over the union of the focal sets (oracle for sample_total_variation)."""
-    emp = empirical_mass_function(samples, exact.frame)
-    sets = set(emp.focal_sets()) | set(exact.focal_sets())
-    value = 0.5 * sum(abs(float(emp[A]) - float(exact[A])) for A in sets)
-    assert abs(value - ebf.sample_total_variation(samples, exact)) < 1e-12
-    return value
-
-
-def random_mass(frame, rng, n_focal):
-    masks = rng.integers(1, 1 << frame.n, size=n_focal)
-    w = rng.integers(1, 10, size=n_focal).astype(float)
-    return ebf.MassFunction.from_arrays(frame, masks, w / w.sum())
+from sample_oracles import random_mass, tv, tv_bound  # noqa: E402
 
 
 def test_prediction_sample_distribution_equals_exact_transition():
