@@ -262,12 +262,12 @@ def epf_predict(samples: np.ndarray, transition: FocalSetTransition | SetValuedT
 
 
 def epf_correct(samples: np.ndarray, likelihoods: ArrayLike, rng: np.random.Generator, *, method: str = "multinomial",
-                on_total_conflict: str = "raise", size: int | None = None) -> np.ndarray:
+                on_total_conflict: str = "raise", K_out: int | None = None) -> np.ndarray:
     """Monte-Carlo correction step (Sect. 3.4.2 and the missing Fig. 3.4; derivation Eq. 3.33–3.36).
 
     For each proposal sample X̂^{[k]}: importance weight w^{[k]} = pl[z](X̂^{[k]}) (Eq. 3.21–3.22),
     samples with weight 0 dropped, a compatible sample X̃^{[k]} ~ m[z, X̂^{[k]}] (Fig. 3.6); then
-    ``size`` (default K) samples are drawn from the weighted set {(X̃^{[k]}, w^{[k]})}.
+    ``K_out`` (default K) samples are drawn from the weighted set {(X̃^{[k]}, w^{[k]})}.
     The result is distributed as m[z_{0:t−1}] ⊕ m[z_t] (Eq. 3.36).
 
     Parameters
@@ -283,13 +283,13 @@ def epf_correct(samples: np.ndarray, likelihoods: ArrayLike, rng: np.random.Gene
         What to do if every weight is 0 (no sample is compatible with z_t, e.g. particle deprivation):
         raise :class:`ebf.TotalConflictError`, or re-seed every proposal with Θ and correct those
         (the vacuous samples of Sect. 3.7, which always contain the true state).
-    size : int, optional
+    K_out : int, optional
         Number of output samples (default: as many as the input; 0 gives an empty set).
 
     Returns
     -------
     numpy.ndarray
-        Bool array (size, ...state): samples of m[z_{0:t−1}] ⊕ m[z_t].
+        Bool array (K_out, ...state): samples of m[z_{0:t−1}] ⊕ m[z_t].
 
     Raises
     ------
@@ -318,10 +318,10 @@ def epf_correct(samples: np.ndarray, likelihoods: ArrayLike, rng: np.random.Gene
     check_rng(rng)
     check_option(method, ("multinomial", "systematic"), "method")
     check_option(on_total_conflict, ("raise", "vacuous"), "on_total_conflict")
-    if size is not None:
-        size = check_count(size, "size (the number of output samples)")
-        if size > 10**8:
-            raise ShapeError(f"size = {size} output samples would not fit in memory")
+    if K_out is not None:
+        K_out = check_count(K_out, "K_out (the number of output samples)")
+        if K_out > 10**8:
+            raise ShapeError(f"K_out = {K_out} output samples would not fit in memory")
     X = np.asarray(samples)
     flat = as_sample_matrix(X)
     K, N = flat.shape
@@ -347,7 +347,7 @@ def epf_correct(samples: np.ndarray, likelihoods: ArrayLike, rng: np.random.Gene
             )
     compatible = draw_compatible(table if ok.size == K else table.subset(ok), unique, lik[None], rng)
     w = np.exp(logw[ok] - logw[ok].max())
-    idx = resample(w, K if size is None else size, rng, method)
+    idx = resample(w, K if K_out is None else K_out, rng, method)
     return compatible[idx].reshape((idx.size, *X.shape[1:]))
 
 

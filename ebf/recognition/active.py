@@ -175,12 +175,12 @@ class RecognitionData:
 
     @property
     def n_classes(self) -> int:
-        """|Θ|, the number of classes."""
+        """The number of classes, ``|Θ|``."""
         return len(self.class_names)
 
     @property
     def n_actions(self) -> int:
-        """|Θ_u|, the number of actions (action prototypes)."""
+        """The number of actions (action prototypes), ``|Θ_u|``."""
         return int(self.action_features.shape[1])
 
     @property

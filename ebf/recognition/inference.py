@@ -5,7 +5,7 @@ given the class (Fig. 5.2). Each feature induces, by the generalized Bayesian th
 m_Θ[z_t, u_t] from the likelihoods l(x) = pl[x, u_t](z_t) (Eq. 5.3–5.4), and the beliefs are
 combined with the prior m_Θ[e₀] by Dempster's rule (Eq. 5.1), recursively (Eq. 5.2).
 
-Three ways to do one update are provided, and they agree (tests/test_inference.py):
+Three ways to do one update are provided, and they agree (tests/recognition/test_inference.py):
 
 * :func:`update_exact` — Eq. (5.2)–(5.3) for any prior on a small frame: ``ebf.gbt_posterior``
   (commonality form, O(|Θ|·2^|Θ|)). Exact for Fraction input.
@@ -199,7 +199,7 @@ def importance_sampling_posteriors(samples: np.ndarray, likelihoods: np.ndarray,
     return draw_compatible(table, X[first], L, rng, dense=dense), logw[ok], table.which
 
 
-def update_sampled(belief: MassFunction, likelihoods: Sequence[Any] | Mapping[Any, Any] | np.ndarray, size: int,
+def update_sampled(belief: MassFunction, likelihoods: Sequence[Any] | Mapping[Any, Any] | np.ndarray, K: int,
                    rng: np.random.Generator,
                    *, quantize: bool = True) -> MassFunction:
     """The importance-sampling combination of Fig. 5.3: m[e₀, z_{1:t−1}, u_{1:t−1}] ⊕ m[z_t, u_t], sampled.
@@ -210,7 +210,7 @@ def update_sampled(belief: MassFunction, likelihoods: Sequence[Any] | Mapping[An
         The belief at t − 1 (any frame size; only its focal sets are touched).
     likelihoods : array
         pl[x, u_t](z_t) for every class x, frame order.
-    size : int
+    K : int
         Number of samples K (10 000 in Sect. 5.5).
     rng : numpy.random.Generator
     quantize : bool, default True
@@ -230,11 +230,11 @@ def update_sampled(belief: MassFunction, likelihoods: Sequence[Any] | Mapping[An
     from ..samples import quantized_focal_sets, sample_focal_sets
 
     check_rng(rng)
-    size = check_count(size, "size", 1)
+    K = check_count(K, "K", 1)
     if not isinstance(belief, MassFunction):
         raise EBFError(f"belief must be a MassFunction, got {type(belief).__name__}")
     lik = as_likelihoods(np.asarray(likelihood_vector(belief.frame, likelihoods), dtype=float), size=belief.frame.n)
-    X = quantized_focal_sets(belief, size, rng) if quantize else sample_focal_sets(belief, size, rng)
+    X = quantized_focal_sets(belief, K, rng) if quantize else sample_focal_sets(belief, K, rng)
     compatible, w = importance_sampling_combination(X, lik, rng)
     return empirical_mass_function(compatible, belief.frame, w)
 

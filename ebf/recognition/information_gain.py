@@ -22,7 +22,7 @@ What P(z) is depends on how the feature is predicted:
   :func:`expected_gain_sampled`, which converges to :func:`expected_gain` with the uniform prior.
 * **GBT closed form** (vacuous prior; every experiment of the thesis): the belief is GBT(L) and so is
   every posterior, GBT(L·pl[·, u](z)); then P(z) ∝ η⁻¹(L·pl_z) and each U is a closed form
-  (:mod:`ebf.inference`), so the gains of all actions of many beliefs at once are one vectorised
+  (:mod:`ebf.recognition.inference`), so the gains of all actions of many beliefs at once are one vectorised
   expression: :func:`gbt_expected_gain`. Exact, O(|Θ_u| |Θ_z| |Θ|²) per belief.
 
 The model is an array ``pl`` with ``pl[x, u, z]`` = pl[x, u](z) of shape (|Θ|, |Θ_u|, |Θ_z|);
@@ -209,7 +209,7 @@ def expected_gain(belief: MassFunction, pl_u: np.ndarray, *,
     return float(uncertainty(belief)) - expected
 
 
-def feature_distribution_sampled(belief: MassFunction, pl_u: np.ndarray, size: int, rng: np.random.Generator,
+def feature_distribution_sampled(belief: MassFunction, pl_u: np.ndarray, K: int, rng: np.random.Generator,
                                  *, quantize: bool = True, samples: np.ndarray | None = None) -> np.ndarray:
     """Lines 2–11 of Fig. 5.4: P(z) ∝ (1/K) Σ_k pl[X^{[k]}, u_t](z) with X^{[k]} drawn from the belief.
 
@@ -219,7 +219,7 @@ def feature_distribution_sampled(belief: MassFunction, pl_u: np.ndarray, size: i
         The class belief at t − 1.
     pl_u : array (|Θ|, |Θ_z|)
         The model of the action.
-    size : int
+    K : int
         K, the number of samples (≥ 1).
     rng : numpy.random.Generator
         Draws the samples.
@@ -244,7 +244,7 @@ def feature_distribution_sampled(belief: MassFunction, pl_u: np.ndarray, size: i
         if X.dtype != bool or X.ndim != 2 or X.shape[1] != belief.frame.n or X.shape[0] == 0:
             raise ShapeError(f"samples must be a boolean array (K >= 1, |Θ| = {belief.frame.n}), got {X.dtype} {X.shape}")
     else:
-        X = _draw(belief, check_count(size, "size", 1), rng, quantize)
+        X = _draw(belief, check_count(K, "K", 1), rng, quantize)
     first, inverse = unique_rows(X)  # the samples repeat (quantized counts): evaluate each distinct set once
     p = np.bincount(inverse, minlength=first.size) @ _set_plausibilities(X[first], P) / X.shape[0]
     if p.sum() <= 0:
@@ -252,18 +252,31 @@ def feature_distribution_sampled(belief: MassFunction, pl_u: np.ndarray, size: i
     return p / p.sum()
 
 
-def _draw(belief: MassFunction, size: int, rng: np.random.Generator, quantize: bool) -> np.ndarray:
+def _draw(belief: MassFunction, K: int, rng: np.random.Generator, quantize: bool) -> np.ndarray:
     from ..samples import sample_focal_sets
-    return quantized_focal_sets(belief, size, rng) if quantize else sample_focal_sets(belief, size, rng)
+    return quantized_focal_sets(belief, K, rng) if quantize else sample_focal_sets(belief, K, rng)
 
 
 _CHUNK_ELEMENTS = 1 << 21  # features per vectorised batch: at most this many (feature, sample, class) triples
 
 
-def expected_gain_sampled(belief: MassFunction, pl_u: np.ndarray, size: int, rng: np.random.Generator, *,
-                          inference_size: int | None = None, uncertainty: Callable[[MassFunction], float] | None = None,
+def expected_gain_sampled(belief: MassFunction, pl_u: np.ndarray, K: int, rng: np.random.Generator, *,
+                          inference_K: int | None = None, uncertainty: Callable[[MassFunction], float] | None = None,
                           quantize: bool = True) -> float:
     """The Monte-Carlo expected information gain of Fig. 5.4.
+
+    Lines 2–11: P(z) from ``K`` samples of the belief (:func:`feature_distribution_sampled`).
+    Lines 12–17: for every feature with P(z) > 0, the posterior by the importance-sampling
+    combination of Fig. 5.3 with ``inference_K`` (default ``K``) samples and its uncertainty.
+    The prior samples of lines 12–17 are drawn once and shared by all features (common random
+    numbers: the features are compared on the same sample), and the posteriors of all features are
+    drawn together (:func:`ebf.recognition.importance_sampling_posteriors`, one vectorised call per
+    batch of about 2·10⁶ feature·sample·class triples). With the default U = H_BetP the pignistic
+    probabilities of every posterior are read off the weighted samples at once, without building
+    mass functions. A feature possible under the belief but under none of the samples is skipped
+    (it adds nothing that can be estimated).
+
+    Converges to :func:`expected_gain` (uniform feature prior) as the sample sizes grow (tested).
 
     Parameters
     ----------
@@ -271,12 +284,12 @@ def expected_gain_sampled(belief: MassFunction, pl_u: np.ndarray, size: int, rng
         The class belief at t − 1 (any frame size).
     pl_u : array (|Θ|, |Θ_z|)
         The model of the action.
-    size : int
+    K : int
         K of lines 2–11 (≥ 1).
     rng : numpy.random.Generator
         The source of randomness.
-    inference_size : int, optional
-        K of lines 12–17 (default ``size``).
+    inference_K : int, optional
+        K of lines 12–17 (default ``K``).
     uncertainty : callable, optional
         U (default H_BetP, computed from the weighted samples directly).
     quantize : bool
@@ -291,29 +304,16 @@ def expected_gain_sampled(belief: MassFunction, pl_u: np.ndarray, size: int, rng
     ------
     TotalConflictError
         Every feature impossible under the samples.
-
-    Lines 2–11: P(z) from ``size`` samples of the belief (:func:`feature_distribution_sampled`).
-    Lines 12–17: for every feature with P(z) > 0, the posterior by the importance-sampling
-    combination of Fig. 5.3 with ``inference_size`` (default ``size``) samples and its uncertainty.
-    The prior samples of lines 12–17 are drawn once and shared by all features (common random
-    numbers: the features are compared on the same sample), and the posteriors of all features are
-    drawn together (:func:`ebf.inference.importance_sampling_posteriors`, one vectorised call per
-    batch of about 2·10⁶ feature·sample·class triples). With the default U = H_BetP the pignistic
-    probabilities of every posterior are read off the weighted samples at once, without building
-    mass functions. A feature possible under the belief but under none of the samples is skipped
-    (it adds nothing that can be estimated).
-
-    Converges to :func:`expected_gain` (uniform feature prior) as the sample sizes grow (tested).
     """
     from .inference import importance_sampling_posteriors
 
     P = _pl_u(belief, pl_u)
     check_rng(rng)
-    size = check_count(size, "size", 1)
-    K2 = size if inference_size is None else check_count(inference_size, "inference_size", 1)
+    K = check_count(K, "K", 1)
+    K2 = K if inference_K is None else check_count(inference_K, "inference_K", 1)
     if uncertainty is not None and not callable(uncertainty):
         raise EBFError(f"uncertainty must be a function MassFunction -> float, got {type(uncertainty).__name__}")
-    pz = feature_distribution_sampled(belief, P, size, rng, quantize=quantize)
+    pz = feature_distribution_sampled(belief, P, K, rng, quantize=quantize)
     X = _draw(belief, K2, rng, quantize)
     U_now = pignistic_entropy(belief) if uncertainty is None else float(uncertainty(belief))
     feats = np.flatnonzero(pz > 0)

@@ -23,7 +23,7 @@ The thesis (Sect. 5.4.4) takes ``a`` as the χ²₁ quantile of order 1 − α. 
 Denœux (2006) use order 1 − α/d (a Bonferroni correction, which makes the d intervals hold
 *simultaneously*). ``quantile="goodman"`` (the default) follows the primary sources;
 ``quantile="thesis"`` is the other reading. Which of them reproduces the thesis' statements
-about Fig. 5.5 is checked in tests/test_learning.py and reported in Chapter 5.
+about Fig. 5.5 is checked in tests/recognition/test_learning.py and reported in Chapter 5.
 """
 
 from __future__ import annotations

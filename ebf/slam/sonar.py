@@ -5,7 +5,7 @@ of the measurement cone, or — if every cell is empty — the "virtual cell" M'
 cone that produces the maximum range (Eq. 4.35–4.39). The cells Y'_1, …, Y'_{M'} of the cone are
 sorted by their distance μ_i from the sensor. Everything here works on such a sorted *cone*:
 an array ``mu`` of shape (..., M') of distances (padded cones carry a boolean ``valid`` mask) and,
-where a map is involved, the cells' masses, shape (..., M', 4) in the order of :mod:`ebf.gridmap`.
+where a map is involved, the cells' masses, shape (..., M', 4) in the order of :mod:`ebf.slam.gridmap`.
 
 * Forward model with a known (set-valued) map, Eq. (4.40): :func:`forward_plausibility`.
 * Importance weight pl[x_{0:t}, z_{0:t−1}](z_t) with an evidential map, Eq. (4.42)–(4.49):

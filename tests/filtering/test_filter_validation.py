@@ -33,8 +33,8 @@ def test_epf_correct_options_and_size_are_checked():
     with pytest.raises(ebf.OptionError):
         epf_correct(X, [0.5, 0.5], rng(), method="stratified")
     with pytest.raises(ebf.EBFError):
-        epf_correct(X, [0.5, 0.5], rng(), size=-1)
-    assert epf_correct(X, [0.5, 0.5], rng(), size=0).shape == (0, 2)
+        epf_correct(X, [0.5, 0.5], rng(), K_out=-1)
+    assert epf_correct(X, [0.5, 0.5], rng(), K_out=0).shape == (0, 2)
 
 
 @pytest.mark.parametrize("bad", [[np.nan, 1.0, 1.0], [-1.0, 1.0, 1.0], [np.inf, 1.0, 1.0], ["a", "b", "c"]])

@@ -463,7 +463,7 @@ def _valid_calls():
                                                       np.array([[0, 3], [1, 3], [2, 3]]), np.full((3, 2), 0.5)), {}),
         "FocalSetTransition.from_mass_functions": (F.FocalSetTransition.from_mass_functions, (m.frame, models), {}),
         "epf_predict": (F.epf_predict, (X, tr, rng()), {}),
-        "epf_correct": (F.epf_correct, (X, lik, rng()), {"method": "systematic", "on_total_conflict": "vacuous", "size": 2}),
+        "epf_correct": (F.epf_correct, (X, lik, rng()), {"method": "systematic", "on_total_conflict": "vacuous", "K_out": 2}),
         "epf_update": (F.epf_update, (X, tr, lik, rng()), {}),
         "bpf_predict": (F.bpf_predict, (np.array([0, 2]), P, rng()), {}),
         "bpf_correct": (F.bpf_correct, (np.array([0, 2]), lik, rng()), {"method": "multinomial"}),
