@@ -22,8 +22,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError, TotalConflictError
+from .errors import (AccuracyError, DogmaticError, FrameMismatchError, FrameTooLargeError, MassError, SubsetError,
+                     TotalConflictError)
 from .frame import Frame, SubsetLike, mask_dtype, popcount
+from .validation import as_masses, check_count, check_option, check_real
 from . import transforms as T
 
 __all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame"]
@@ -39,15 +41,60 @@ _MAX_SUPERSET_BITS = 20
 
 
 def as_frame(frame: Frame | str | Iterable) -> Frame:
-    """``frame`` itself if it is a :class:`Frame`, else ``Frame(frame)``."""
+    """``frame`` itself if it is a :class:`Frame`, else ``Frame(frame)``.
+
+    Parameters
+    ----------
+    frame : Frame or str or iterable of labels
+        A frame, or the labels of one.
+
+    Returns
+    -------
+    Frame
+
+    Raises
+    ------
+    FrameError
+        If the labels do not make a frame.
+
+    Examples
+    --------
+    >>> as_frame("ab")
+    Frame('ab')
+    """
     return frame if isinstance(frame, Frame) else Frame(frame)
 
 
 def same_frame(*ms: "MassFunction") -> Frame:
-    """The common frame of ``ms``; :class:`FrameMismatchError` if they differ."""
+    """The common frame of ``ms``; :class:`FrameMismatchError` if they differ.
+
+    Parameters
+    ----------
+    *ms : MassFunction
+        One or more mass functions.
+
+    Returns
+    -------
+    Frame
+        Their common frame.
+
+    Raises
+    ------
+    MassError
+        If an argument is not a MassFunction.
+    FrameMismatchError
+        If the frames differ.
+
+    Examples
+    --------
+    >>> m = MassFunction.vacuous("ab")
+    >>> same_frame(m, m)
+    Frame('ab')
+    """
     for m in ms:
         if not isinstance(m, MassFunction):
-            raise TypeError(f"expected MassFunction, got {type(m).__name__}")
+            raise MassError(f"expected a MassFunction, got {type(m).__name__}; build one with "
+                            "ebf.MassFunction(frame, {subset: mass, ...})")
     frame = ms[0].frame
     for m in ms[1:]:
         if m.frame != frame:
@@ -56,16 +103,6 @@ def same_frame(*ms: "MassFunction") -> Frame:
                 "combine them on a common frame (see ebf.vacuous_extension for product frames)"
             )
     return frame
-
-
-def _is_exact_number(x: Any) -> bool:
-    return isinstance(x, (int, Fraction, np.integer)) and not isinstance(x, (bool, np.bool_))
-
-
-def _coerce(values: list, exact: bool) -> np.ndarray:
-    if exact:
-        return np.array([Fraction(int(v)) if isinstance(v, np.integer) else Fraction(v) for v in values] or [], dtype=object)
-    return np.array([float(v) for v in values], dtype=np.float64)
 
 
 def _check_values(values: np.ndarray, exact: bool, where: str = "") -> None:
@@ -78,13 +115,35 @@ def _check_values(values: np.ndarray, exact: bool, where: str = "") -> None:
         raise MassError(f"mass {values[neg][0]}{where} is negative; masses must be >= 0")
 
 
+def _has_fraction(values: Any) -> bool:
+    """Whether a (nested) sequence holds a Fraction (then a dense vector given as a list is exact)."""
+    return any(isinstance(v, Fraction) for v in np.asarray(values, dtype=object).ravel().tolist())
+
+
 def _sum(values: np.ndarray, exact: bool):
     if exact:
         total = Fraction(0)
         for v in values:  # Fractions: exact accumulation
             total += v
         return total
+    if values.size and float(np.max(values)) > _SCALE_ABOVE:  # the sum may overflow: inf, never OverflowError
+        e = math.frexp(float(np.max(values)))[1]
+        return math.ldexp(_sum(np.ldexp(values, -e), False), e) if e < 1024 else math.inf
     return float(math.fsum(values.tolist())) if values.size < 4096 else float(np.sum(values))
+
+
+#: float masses above this are divided by a power of two before being summed (no overflow of the sum)
+_SCALE_ABOVE = 2.0 ** 1000
+
+
+def _rescaled(values: np.ndarray) -> np.ndarray:
+    """Float values times a power of two (exact) so that the largest is in [0.5, 1), if it is huge or tiny."""
+    if values.dtype == object or not values.size:
+        return values
+    top = float(np.max(values))
+    if 0 < top and not 2.0 ** -1000 < top < _SCALE_ABOVE:
+        return np.ldexp(values, -math.frexp(top)[1])
+    return values
 
 
 def aggregate(masks: np.ndarray, values: np.ndarray, n: int, exact: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -164,9 +223,7 @@ class MassFunction(Mapping):
                 raise MassError(f"mass of {frame.format(mask)} is {val!r}; masses must be real numbers")
             keys.append(mask)
             vals.append(val)
-        exact = bool(vals) and all(_is_exact_number(v) for v in vals)
-        values = _coerce(vals, exact)
-        _check_values(values, exact)
+        values, exact = as_masses(vals, "masses") if vals else (np.zeros(0), False)
         masks = np.array(keys, dtype=mask_dtype(frame.n))
         self._set(frame, masks, values, exact, normalize=normalize, check_sum=True)
 
@@ -185,14 +242,21 @@ class MassFunction(Mapping):
             # Masks are sorted and unique here, so ∅ (mask 0) can only be the first entry: slicing
             # it off avoids two boolean gathers of 2^n entries for dense results.
             start = 1 if masks.size and masks[0] == 0 else 0
+            # huge (1e308) or tiny masses: scale by a power of two first, so the sum cannot overflow
+            rest = _rescaled(values[start:])
             # sum the non-empty masses directly: 1 − m(∅) would cancel catastrophically under high conflict
-            nonempty_total = _sum(values[start:], exact)
+            nonempty_total = _sum(rest, exact)
             if nonempty_total <= 0:
                 raise TotalConflictError(
-                    "cannot normalize: all mass is on the empty set (or there is none); "
-                    "the evidence is flatly contradictory — keep it unnormalized"
+                    "cannot normalize: all mass is on the empty set (or there is none); keep the mass function "
+                    "unnormalized (if it came from a combination, the evidence is flatly contradictory)"
                 )
-            masks, values = masks[start:], values[start:] / nonempty_total
+            masks, values = masks[start:], rest / nonempty_total
+            if not exact and values.size and not values.min() > 0:
+                # a mass far below the total (5e-324 next to 1) can underflow to 0 when divided:
+                # it is no longer a focal set (Eq. 2.5)
+                keep = values > 0
+                masks, values = masks[keep], values[keep]
         elif check_sum:
             total = _sum(values, exact)
             if (exact and total != 1) or (not exact and abs(total - 1.0) > SUM_TOL):
@@ -245,35 +309,74 @@ class MassFunction(Mapping):
         return cls._from_arrays(frame, masks, values, exact, normalize=normalize, check_sum=check_sum, unique=True)
 
     @classmethod
-    def from_arrays(cls, frame: Frame | str | Iterable, masks, masses, *, normalize: bool = False) -> "MassFunction":
+    def from_arrays(cls, frame: Frame | str | Iterable, masks: Any, masses: Any, *,
+                    normalize: bool = False) -> "MassFunction":
         """Build from parallel arrays of masks and masses (duplicates are summed), validated.
 
-        The fast path for many focal sets: no Python loop over them for float masses.
+        The fast path for many focal sets: no Python loop over them for float masses. Masses are
+        checked as in the constructor (:func:`ebf.validation.as_masses`): real numbers only — no
+        booleans, strings or complex numbers —, finite and non-negative; an integer dtype or
+        ints/Fractions in an object array give an exact mass function.
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        masks : array_like of int
+            Bitmasks of the focal sets, 0 <= mask < 2^n (1-d).
+        masses : array_like
+            Their masses, parallel to ``masks``.
+        normalize : bool
+            Divide by the total and drop m(∅) (Eq. 2.4) instead of requiring a sum of 1.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        SubsetError
+            Masks that are not integers or lie outside [0, 2^n).
+        MassError
+            Arrays of different shapes, invalid masses, or masses not summing to 1.
+        TotalConflictError
+            ``normalize=True`` with all mass on ∅.
+
+        Examples
+        --------
+        >>> m = MassFunction.from_arrays("abc", [1, 3, 1], [0.25, 0.5, 0.25])
+        >>> m["a"], m["ab"]
+        (0.5, 0.5)
         """
         frame = as_frame(frame)
-        masks = np.asarray(masks)
+        # a list is read element by element, so that [1, True] is not silently the int array [1, 1]
+        masks = np.asarray(masks) if isinstance(masks, np.ndarray) else np.asarray(masks, dtype=object)
         if masks.dtype == object:
-            masks = np.array([frame.mask(int(x)) for x in masks], dtype=mask_dtype(frame.n))
-        elif masks.size:
+            flat = masks.ravel().tolist()
+            for x in flat:
+                if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)):
+                    raise SubsetError(f"masks must be integers (bitmasks), got {x!r}")
+            flat = [int(x) for x in flat]
+            if flat and (min(flat) < 0 or max(flat) > frame.full):
+                raise SubsetError(f"masks must lie in [0, 2**{frame.n}); got values from {min(flat)} to {max(flat)}")
+            masks = np.array(flat, dtype=mask_dtype(frame.n)).reshape(masks.shape)
+        elif masks.size or masks.dtype.kind not in "iuf":
             if not np.issubdtype(masks.dtype, np.integer):
-                raise SubsetError(f"masks must be integers, got dtype {masks.dtype}")
+                raise SubsetError(f"masks must be integers (bitmasks), got dtype {masks.dtype}")
             if masks.min() < 0 or (frame.n < 63 and masks.max() > frame.full):
                 raise SubsetError(f"masks must lie in [0, 2**{frame.n}); got values from {masks.min()} to {masks.max()}")
-        masses = np.asarray(masses)
-        if masks.shape != masses.shape or masks.ndim != 1:
-            raise MassError(f"masks and masses must be 1-d arrays of equal length, got shapes {masks.shape} and {masses.shape}")
-        # ints and Fractions are exact, as in __init__
-        exact = (masses.dtype == object and all(_is_exact_number(v) for v in masses)) or (
-            masses.size > 0 and np.issubdtype(masses.dtype, np.integer))
-        values = _coerce(list(masses), True) if exact else masses.astype(np.float64)
-        _check_values(values, exact)
+        values, exact = as_masses(masses, "masses")
+        if masks.shape != values.shape or masks.ndim != 1:
+            raise MassError(f"masks and masses must be 1-d arrays of equal length, got shapes {masks.shape} and {values.shape}")
+        if not values.size:
+            exact = False
         self = object.__new__(cls)
         self._set(frame, masks.astype(mask_dtype(frame.n)), values, exact, normalize=normalize, check_sum=True)
         return self
 
     @classmethod
-    def from_dense(cls, frame: Frame | str | Iterable, vector, representation: str = "m", *, normalize: bool = False,
-                   atol: float | None = None) -> "MassFunction":
+    def from_dense(cls, frame: Frame | str | Iterable, vector: Any, representation: str = "m", *,
+                   normalize: bool = False, atol: float | None = None) -> "MassFunction":
         """Build a mass function from a dense vector of length 2^n indexed by mask.
 
         ``representation`` names what the vector holds: ``"m"``, ``"b"`` (Eq. 2.10, inverted by
@@ -281,40 +384,118 @@ class MassFunction(Mapping):
         (2.12–2.14; b(Ā) = 1 − pl(A)), ``"q"`` (2.17, inverted by 2.18) or ``"w"``
         (conjunctive weights, Eq. 2.45–2.46; the entry of Θ is ignored).
 
-        ``atol``: after the transform back to m, float masses with |m| <= ``atol`` are treated as
-        rounding noise of the transform and dropped; clearly negative ones raise. The default is
-        0 for ``"m"`` (the vector is taken as given: a tiny mass is a mass) and ``ZERO_TOL`` = 1e-12
-        for the other representations.
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ of n elements.
+        vector : array_like
+            2^n real numbers (booleans, strings and complex numbers are refused). A numeric array is
+            read as floats; an object array of ints/Fractions gives an exact mass function.
+        representation : {"m", "b", "bel", "pl", "q", "w"}
+            What ``vector`` holds.
+        normalize : bool
+            Normalize the resulting masses (Eq. 2.4) instead of requiring a sum of 1.
+        atol : float, optional
+            After the transform back to m, float masses with |m| <= ``atol`` are treated as
+            rounding noise of the transform and dropped; clearly negative ones raise. The default
+            is 0 for ``"m"`` (the vector is taken as given: a tiny mass is a mass) and
+            ``ZERO_TOL`` = 1e-12 for the other representations.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        OptionError
+            An unknown ``representation``.
+        MassError
+            A vector of the wrong length, non-real/NaN/inf entries, or values that are not those of
+            a mass function (negative masses, a sum other than 1).
+        FrameTooLargeError
+            If the frame is too large for a dense vector.
+
+        Examples
+        --------
+        >>> MassFunction.from_dense("ab", [0, 0.5, 0, 0.5])["a"]
+        0.5
         """
+        check_option(representation, REPRESENTATIONS, "representation")
         if atol is None:
             atol = 0.0 if representation == "m" else ZERO_TOL
-        frame = as_frame(frame)
-        vec = np.asarray(vector)
-        exact = vec.dtype == object
-        if exact:
-            vec = np.array([Fraction(v) for v in vec], dtype=object)
         else:
-            vec = vec.astype(np.float64)
+            atol = check_real(atol, "atol", low=0.0, error=MassError)
+        frame = as_frame(frame)
+        raw = vector
+        if isinstance(raw, np.ndarray) and raw.dtype.kind in "iu":  # a numeric vector is read as floats
+            raw = raw.astype(np.float64)
+        vec, exact = as_masses(raw, f"the {representation} vector", nonnegative=False)
+        if exact and not isinstance(raw, np.ndarray) and not _has_fraction(raw):
+            vec, exact = vec.astype(np.float64), False  # a list of plain ints is read as floats, as before
         if vec.shape != (1 << frame.n,):
             raise MassError(f"a dense vector on a frame of {frame.n} elements has length 2^{frame.n} = {1 << frame.n}, got shape {vec.shape}")
         T.check_dense_size(frame.n, exact)
-        if not exact and not np.all(np.isfinite(vec)):
-            raise MassError(f"the {representation} vector contains NaN or inf; every entry must be finite")
-        # vec is a private copy (astype / np.array above always copy), so it may be transformed in place
+        if vec is raw:
+            vec = vec.copy()
+        # vec is a private copy, so it may be transformed in place
         m = _dense_to_m(vec, frame.n, representation, exact)
+        if not exact and not np.all(np.isfinite(m)):
+            raise AccuracyError(f"converting the {representation} vector to masses overflowed the float range; "
+                                "give it as exact Fractions (an object array)")
         return cls._from_dense_m(frame, m, exact, normalize=normalize, check_sum=not normalize, atol=atol,
                                  representation=representation)
 
     # -- the classes of Sect. 2.1.5 ---------------------------------------
     @classmethod
     def vacuous(cls, frame: Frame | str | Iterable, exact: bool = True) -> "MassFunction":
-        """The vacuous mass function m(Θ) = 1, total ignorance (Eq. 2.20)."""
+        """The vacuous mass function m(Θ) = 1, total ignorance (Eq. 2.20).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        exact : bool
+            Fraction mass (default) or float.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        FrameError
+            If ``frame`` is not a frame.
+
+        Examples
+        --------
+        >>> MassFunction.vacuous("ab").is_vacuous
+        True
+        """
         frame = as_frame(frame)
         return cls(frame, {frame.full: Fraction(1) if exact else 1.0})
 
     @classmethod
     def categorical(cls, frame: Frame | str | Iterable, subset: SubsetLike, exact: bool = True) -> "MassFunction":
-        """The categorical mass function m(A) = 1 (Eq. 2.19); A must not be ∅."""
+        """The categorical mass function m(A) = 1 (Eq. 2.19); A must not be ∅.
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        subset : int, str or iterable of labels
+            The focal set A ≠ ∅.
+        exact : bool
+            Fraction mass (default) or float.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        SubsetError
+            If A is ∅ or cannot be read on the frame.
+        """
         frame = as_frame(frame)
         mask = frame.mask(subset)
         if mask == 0:
@@ -322,27 +503,79 @@ class MassFunction(Mapping):
         return cls(frame, {mask: Fraction(1) if exact else 1.0})
 
     @classmethod
-    def simple(cls, frame: Frame | str | Iterable, subset: SubsetLike, w) -> "MassFunction":
-        """The simple mass function A^w: m(A) = 1 − w, m(Θ) = w, A ⊂ Θ, 0 ≤ w ≤ 1 (Eq. 2.21–2.22)."""
+    def simple(cls, frame: Frame | str | Iterable, subset: SubsetLike, w: float | Fraction) -> "MassFunction":
+        """The simple mass function A^w: m(A) = 1 − w, m(Θ) = w, A ⊂ Θ, 0 ≤ w ≤ 1 (Eq. 2.21–2.22).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        subset : int, str or iterable of labels
+            The focal set A, a strict subset of Θ.
+        w : float or Fraction
+            The weight, in [0, 1] (a Fraction or int gives an exact mass function).
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        SubsetError
+            If A = Θ or cannot be read.
+        MassError
+            If ``w`` is not a real number in [0, 1].
+
+        Examples
+        --------
+        >>> MassFunction.simple("ab", "a", 0.25)["a"]
+        0.75
+        """
         frame = as_frame(frame)
         mask = frame.mask(subset)
         if mask == frame.full:
             raise SubsetError("a simple mass function's focal set must be a strict subset of Θ")
-        if not 0 <= w <= 1:
-            raise MassError(f"the weight of a simple mass function must lie in [0, 1], got {w}")
+        if isinstance(w, (bool, np.bool_)) or not isinstance(w, (Real, np.number)) or isinstance(w, complex) \
+                or not (math.isfinite(w) and 0 <= w <= 1):
+            raise MassError(f"the weight of a simple mass function must be a real number in [0, 1], got {w!r}")
         return cls(frame, {mask: 1 - w, frame.full: w})
 
     @classmethod
-    def bayesian(cls, frame: Frame | str | Iterable, probabilities, *, normalize: bool = False) -> "MassFunction":
+    def bayesian(cls, frame: Frame | str | Iterable, probabilities: Mapping | Iterable, *,
+                 normalize: bool = False) -> "MassFunction":
         """A Bayesian mass function (a probability function) from label -> probability (Eq. 2.27–2.29).
 
-        ``probabilities`` is a mapping label -> p or a sequence of p in frame order.
+        Its belief and plausibility coincide with the probability, bel = pl = P (Eq. 2.28).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        probabilities : mapping label -> p, or sequence of p in frame order
+            The probabilities of the elements.
+        normalize : bool
+            Divide by the total instead of requiring a sum of 1.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        MassError
+            Wrong number of entries, non-real, negative or NaN values, or a sum other than 1.
+        SubsetError
+            An unknown label.
         """
         frame = as_frame(frame)
         if isinstance(probabilities, Mapping):
             masses = {1 << frame.index(lab): p for lab, p in probabilities.items()}
         else:
-            ps = list(probabilities)
+            try:
+                ps = list(probabilities)
+            except TypeError:
+                raise MassError(f"probabilities must be a mapping label -> p or a sequence in frame order, "
+                                f"got {type(probabilities).__name__}") from None
             if len(ps) != frame.n:
                 raise MassError(f"expected {frame.n} probabilities in frame order, got {len(ps)}")
             masses = {1 << i: p for i, p in enumerate(ps)}
@@ -350,20 +583,54 @@ class MassFunction(Mapping):
 
     @classmethod
     def consonant(cls, frame: Frame | str | Iterable, masses: Mapping[SubsetLike, Any], *, normalize: bool = False) -> "MassFunction":
-        """A consonant mass function: focal sets nested A₀ ⊂ A₁ ⊂ … (Eq. 2.24); checked."""
+        """A consonant mass function: focal sets nested A₀ ⊂ A₁ ⊂ … (Eq. 2.24); checked.
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        masses : mapping subset -> mass
+            As for the constructor.
+        normalize : bool
+            As for the constructor.
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        MassError
+            If the focal sets are not nested (or the masses are invalid).
+        """
         m = cls(frame, masses, normalize=normalize)
         if not m.is_consonant:
             raise MassError("the focal sets are not nested (A0 ⊂ A1 ⊂ ...); a consonant mass function needs nested focal sets")
         return m
 
     @classmethod
-    def from_possibility(cls, frame: Frame | str | Iterable, possibility) -> "MassFunction":
+    def from_possibility(cls, frame: Frame | str | Iterable, possibility: Mapping | Iterable) -> "MassFunction":
         """The consonant mass function whose singleton plausibilities are π(x) (Eq. 2.24–2.26).
 
         With the distinct values π₁ > π₂ > … > π_k of π, the focal sets are the level sets
         A_j = {x : π(x) ≥ π_j} with m(A_j) = π_j − π_{j+1} (π_{k+1} = 0); if max π < 1 the rest,
-        1 − max π, goes to ∅ (unnormalized). ``possibility``: mapping label -> π(x) or a
-        sequence in frame order.
+        1 − max π, goes to ∅ (unnormalized).
+
+        Parameters
+        ----------
+        frame : Frame or str or iterable of labels
+            The frame Θ.
+        possibility : mapping label -> π(x), or sequence in frame order
+            Possibility degrees in [0, 1].
+
+        Returns
+        -------
+        MassFunction
+
+        Raises
+        ------
+        MassError
+            Wrong number of degrees, non-real values, or values outside [0, 1].
         """
         frame = as_frame(frame)
         if isinstance(possibility, Mapping):
@@ -371,12 +638,14 @@ class MassFunction(Mapping):
             for lab, p in possibility.items():
                 pi[frame.index(lab)] = p
         else:
-            pi = list(possibility)
+            try:
+                pi = list(possibility)
+            except TypeError:
+                raise MassError(f"possibility must be a mapping label -> π(x) or a sequence in frame order, "
+                                f"got {type(possibility).__name__}") from None
             if len(pi) != frame.n:
                 raise MassError(f"expected {frame.n} possibility degrees in frame order, got {len(pi)}")
-        exact = all(_is_exact_number(p) for p in pi)
-        arr = _coerce(pi, exact)
-        _check_values(arr, exact, " (possibility degree)")
+        arr, exact = as_masses(pi, "possibility degrees")
         if np.any(arr > 1):
             raise MassError("possibility degrees must lie in [0, 1]")
         levels = sorted(set(arr.tolist()), reverse=True)
@@ -468,8 +737,28 @@ class MassFunction(Mapping):
     __hash__ = None  # type: ignore[assignment]
 
     def isclose(self, other: "MassFunction", atol: float = 1e-12) -> bool:
-        """True if both are on the same frame and every mass differs by at most ``atol``."""
+        """True if both are on the same frame and every mass differs by at most ``atol``.
+
+        Parameters
+        ----------
+        other : MassFunction
+            The mass function to compare with.
+        atol : float
+            Absolute tolerance (>= 0).
+
+        Returns
+        -------
+        bool
+
+        Raises
+        ------
+        FrameMismatchError
+            If the frames differ.
+        MassError
+            If ``other`` is not a MassFunction or ``atol`` is not a number >= 0.
+        """
         same_frame(self, other)
+        atol = check_real(atol, "atol", low=0.0, error=MassError)
         masks = np.union1d(self._masks, other._masks)
         return bool(np.all(np.abs(self.masses_at(masks).astype(float) - other.masses_at(masks).astype(float)) <= atol))
 
@@ -485,8 +774,23 @@ class MassFunction(Mapping):
         -------
         numpy.ndarray
             The masses, of the same shape (object dtype of Fractions for exact mass functions).
+
+        Raises
+        ------
+        SubsetError
+            If ``masks`` are not integers.
         """
-        masks = np.asarray(masks)
+        raw = np.asarray(masks) if isinstance(masks, np.ndarray) else np.asarray(masks, dtype=object)
+        if raw.dtype == object:
+            flat = raw.ravel().tolist()
+            if not all(isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)) for x in flat):
+                raise SubsetError("masses_at needs integer bitmasks")
+            masks = np.array(flat, dtype=mask_dtype(self._frame.n)).reshape(raw.shape) if self._frame.n <= 63 and \
+                all(0 <= x <= self._frame.full for x in flat) else raw
+        elif raw.dtype.kind not in "iu":
+            raise SubsetError(f"masses_at needs integer bitmasks, got dtype {raw.dtype}")
+        else:
+            masks = raw
         out = np.full(masks.shape, self._zero(), dtype=self._values.dtype)
         if self._masks.size and masks.size:
             i = np.searchsorted(self._masks, masks)
@@ -513,7 +817,26 @@ class MassFunction(Mapping):
 
     def to_exact(self, max_denominator: int | None = None) -> "MassFunction":
         """The same mass function with Fraction masses (each float converted exactly, or
-        to the nearest fraction with denominator <= ``max_denominator``); sums are re-checked."""
+        to the nearest fraction with denominator <= ``max_denominator``); sums are re-checked.
+
+        Parameters
+        ----------
+        max_denominator : int, optional
+            If given (>= 1), round each mass to the nearest fraction with at most this denominator
+            and renormalize.
+
+        Returns
+        -------
+        MassFunction
+            An exact mass function (``self`` if already exact).
+
+        Raises
+        ------
+        ParameterError
+            If ``max_denominator`` is not an integer >= 1.
+        """
+        if max_denominator is not None:
+            max_denominator = check_count(max_denominator, "max_denominator", minimum=1)
         if self._exact:
             return self
         vals = [Fraction(float(v)) for v in self._values]
@@ -526,10 +849,35 @@ class MassFunction(Mapping):
     def to_dense(self, representation: str = "m") -> np.ndarray:
         """The whole function as a dense vector of length 2^n indexed by mask.
 
-        ``representation``: ``"m"``; ``"b"`` (Eq. 2.10); ``"bel"`` (Eq. 2.6–2.7);
-        ``"pl"`` (Eq. 2.12–2.15, computed as b(Θ) − b(Ā)); ``"q"`` (Eq. 2.17); ``"w"``, the
-        conjunctive weights of Eq. (2.46) (entry Θ set to 1 by convention; needs m(Θ) > 0).
-        All from O(n·2^n) butterfly transforms; exact (object) arrays for exact masses.
+        All from O(n·2^n) butterfly transforms (:mod:`ebf.transforms`); exact (object) arrays for exact masses.
+
+        Parameters
+        ----------
+        representation : {"m", "b", "bel", "pl", "q", "w"}
+            ``"m"``; ``"b"`` (Eq. 2.10); ``"bel"`` (Eq. 2.6–2.7); ``"pl"`` (Eq. 2.12–2.15, computed as
+            b(Θ) − b(Ā)); ``"q"`` (Eq. 2.17); ``"w"``, the conjunctive weights of Eq. (2.46) (entry Θ set
+            to 1 by convention; needs m(Θ) > 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            float64, or object of Fractions.
+
+        Raises
+        ------
+        OptionError
+            An unknown representation.
+        FrameTooLargeError
+            If 2^n entries are too many.
+        DogmaticError
+            ``"w"`` of a dogmatic mass function.
+        AccuracyError
+            ``"w"`` of float masses whose weights leave the float range.
+
+        Examples
+        --------
+        >>> MassFunction("ab", {"a": 0.5, "ab": 0.5}).to_dense("pl").tolist()
+        [0.0, 1.0, 0.5, 1.0]
         """
         n = self._frame.n
         v = T.dense_zeros(n, self._exact)
@@ -547,30 +895,118 @@ class MassFunction(Mapping):
     def _sum_where(self, cond: np.ndarray):
         return self._scalar(_sum(self._values[cond], self._exact))
 
-    def b(self, subset: SubsetLike):
-        """Implicability b(A) = Σ_{B ⊆ A} m(B), ∅ included (Eq. 2.10)."""
+    def b(self, subset: SubsetLike) -> float | Fraction:
+        """Implicability b(A) = Σ_{B ⊆ A} m(B), ∅ included (Eq. 2.10).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            b(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_subset(self._masks, mask))
 
-    def bel(self, subset: SubsetLike):
-        """Belief bel(A) = Σ_{∅ ≠ B ⊆ A} m(B) (Eq. 2.6–2.7)."""
+    def bel(self, subset: SubsetLike) -> float | Fraction:
+        """Belief bel(A) = Σ_{∅ ≠ B ⊆ A} m(B) (Eq. 2.6–2.7).
+
+        Subadditive: bel(A) + bel(Ā) ≤ 1 (Eq. 2.1), with equality for every A iff m is Bayesian
+        (then bel = pl = P, Eq. 2.28).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            bel(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_subset(self._masks, mask) & (self._masks != 0))
 
-    def pl(self, subset: SubsetLike):
-        """Plausibility pl(A) = Σ_{B ∩ A ≠ ∅} m(B) (Eq. 2.14–2.15)."""
+    def pl(self, subset: SubsetLike) -> float | Fraction:
+        """Plausibility pl(A) = Σ_{B ∩ A ≠ ∅} m(B) (Eq. 2.14–2.15).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            pl(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_intersect(self._masks, mask))
 
-    def q(self, subset: SubsetLike):
-        """Commonality q(A) = Σ_{B ⊇ A} m(B) (Eq. 2.17)."""
+    def q(self, subset: SubsetLike) -> float | Fraction:
+        """Commonality q(A) = Σ_{B ⊇ A} m(B) (Eq. 2.17).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            q(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self._sum_where(_bits_superset(self._masks, mask))
 
-    def w(self, subset: SubsetLike):
+    def w(self, subset: SubsetLike) -> float | Fraction:
         """Conjunctive weight w(A) = Π_{B ⊇ A} q(B)^{(−1)^{|B|−|A|+1}} for A ≠ Θ (Eq. 2.46).
 
         Enumerates the 2^{n−|A|} supersets of A; needs a non-dogmatic m (m(Θ) > 0).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            w(A) > 0 (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame, or is Θ (w is not defined there).
+        DogmaticError
+            If m(Θ) = 0.
+        FrameTooLargeError
+            If A has more than 2^20 supersets.
+        AccuracyError
+            (floats) If the product leaves the float range.
         """
         mask = self._frame.mask(subset)
         n = self._frame.n
@@ -590,10 +1026,29 @@ class MassFunction(Mapping):
                     extra |= bit
             qB = self.q(mask | extra)
             result = result * qB if (bin(s).count("1") + 1) % 2 == 0 else result / qB
+        if not self._exact and not (0 < result < math.inf):
+            raise AccuracyError(f"w({self._frame.format(mask)}) leaves the float range (m(Θ) = {self[self._frame.full]:.3g} "
+                                "is too small for float products of commonalities); use m.to_exact()")
         return result
 
-    def pl_by_bel(self, subset: SubsetLike):
-        """pl(A) = bel(Θ) − bel(Ā) (Eq. 2.12); equals :meth:`pl` (tested)."""
+    def pl_by_bel(self, subset: SubsetLike) -> float | Fraction:
+        """pl(A) = bel(Θ) − bel(Ā) (Eq. 2.12); equals :meth:`pl` (tested).
+
+        Parameters
+        ----------
+        subset : int, str or iterable of labels
+            The set A, in any form :meth:`Frame.mask` accepts.
+
+        Returns
+        -------
+        float or Fraction
+            pl(A) (a Fraction for an exact mass function).
+
+        Raises
+        ------
+        SubsetError
+            If ``subset`` cannot be read on the frame.
+        """
         mask = self._frame.mask(subset)
         return self.bel(self._frame.full) - self.bel(self._frame.full ^ mask)
 
@@ -611,7 +1066,18 @@ class MassFunction(Mapping):
     def normalize(self) -> "MassFunction":
         """m'(A) = m(A) / (1 − m(∅)) for A ≠ ∅, m'(∅) = 0 (Eq. 2.4).
 
-        Raises :class:`TotalConflictError` if m(∅) = 1.
+        The divisor is the sum of the non-empty masses (not 1 − m(∅), which cancels under high conflict);
+        huge or tiny float masses are first scaled by a power of two, so nothing overflows.
+
+        Returns
+        -------
+        MassFunction
+            The normalized mass function.
+
+        Raises
+        ------
+        TotalConflictError
+            If m(∅) = 1 (no non-empty focal set).
         """
         # own masks are sorted and unique: no re-aggregation needed
         return MassFunction._from_arrays(self._frame, self._masks.copy(), self._values.copy(), self._exact, normalize=True,
@@ -689,8 +1155,7 @@ def _bits_intersect(masks: np.ndarray, mask: int) -> np.ndarray:
 # -- dense representation conversions --------------------------------------------------
 
 def _check_representation(name: str) -> None:
-    if name not in REPRESENTATIONS:
-        raise MassError(f"unknown representation {name!r}; choose one of {', '.join(REPRESENTATIONS)}")
+    check_option(name, REPRESENTATIONS, "representation")
 
 
 def _m_to_dense(m: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:
@@ -718,19 +1183,42 @@ def dense_weights(q: np.ndarray) -> np.ndarray:
             "conjunctive weights need a non-dogmatic mass function (m(Θ) = q(Θ) > 0); "
             "discount it first, e.g. ebf.discount(m, 0.01)"
         )
-    w = 1 / T.superset_mobius_mul(q)
+    if q.dtype == object:
+        w = 1 / T.superset_mobius_mul(q)
+    else:
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            w = 1 / T.transform_inplace(q.astype(np.float64, copy=True), superset=True, op="/")
+        _check_weights_range(w[:-1], "the conjunctive weights w(A) = Π q(B)^±1 (Eq. 2.46)")
     w[-1] = Fraction(1) if q.dtype == object else 1.0
     return w
+
+
+def _check_weights_range(w: np.ndarray, what: str) -> None:
+    """Float products of commonalities/weights that left the float range: AccuracyError, not NaN or inf."""
+    if not np.all(np.isfinite(w)) or np.any(w == 0):
+        raise AccuracyError(
+            f"{what} leave the float range (overflow or underflow; m(Θ) is probably tiny); "
+            "use exact masses (m.to_exact()), for which the weights are exact Fractions"
+        )
 
 
 def weights_to_commonalities(w: np.ndarray) -> np.ndarray:
     """Inverse of :func:`dense_weights`: q(B) = Π_{A ⊂ Θ} w(A) / Π_{A ⊇ B, A ≠ Θ} w(A) (Eq. 2.45)."""
     w = w.copy()
     w[-1] = Fraction(1) if w.dtype == object else 1.0
-    if np.any(w == 0) if w.dtype != object else any(x == 0 for x in w):
+    if w.dtype == object:
+        if any(x <= 0 for x in w):
+            raise MassError("conjunctive weights must be positive (Eq. 2.46 has w(A) ∈ (0, ∞))")
+        z = T.superset_zeta_mul(w)
+        return z[0] / z
+    if np.any(w <= 0):
         raise MassError("conjunctive weights must be positive (Eq. 2.46 has w(A) ∈ (0, ∞))")
-    z = T.superset_zeta_mul(w)
-    return z[0] / z
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        z = T.transform_inplace(w, superset=True, op="*")
+        _check_weights_range(z, "the products of conjunctive weights (Eq. 2.45)")
+        q = z[0] / z
+    _check_weights_range(q, "the commonalities q(B) = Π w(A) (Eq. 2.45)")
+    return q
 
 
 def _dense_to_m(v: np.ndarray, n: int, representation: str, exact: bool) -> np.ndarray:

@@ -310,10 +310,16 @@ def test_combine_dispatch():
     assert ebf.combine([m]) is m
     assert ebf.combine([m, m]) == ebf.dempster(m, m)
     assert ebf.combine([m, m], "yager") == ebf.yager(m, m)
-    with pytest.raises(ebf.EBFError, match="unknown rule 'bogus'"):
+    with pytest.raises(ebf.OptionError, match="unknown rule='bogus'; use one of 'conjunctive'"):
         ebf.combine([m, m], "bogus")
-    with pytest.raises(TypeError):
+    with pytest.raises(ebf.MassError, match="expected a MassFunction, got str"):
         ebf.conjunctive(m, "not a mass function")
+    with pytest.raises(ebf.MassError, match="at least one mass function"):
+        ebf.combine([])
+    with pytest.raises(ebf.MassError, match="iterable of mass functions"):
+        ebf.combine(3)
+    with pytest.raises(ebf.MassError, match="expected a MassFunction"):
+        ebf.combine([m, "x"], "yager")
 
 
 def test_weight_of_conflict_beyond_the_float_range():
@@ -374,3 +380,164 @@ def test_dempster_refuses_rather_than_losing_masses(monkeypatch):
         ebf.dempster(m1, m2)
     exact = ebf.dempster(m1.to_exact(), m2.to_exact())  # the exact route the message names
     assert exact.to_float().isclose(ebf.dempster_by_masses(m1, m2), atol=1e-12)
+
+
+# -- issue 11: accuracy at the extremes ----------------------------------------------------------------
+
+F12 = Frame("abcdefghijkl")
+#: three parts of a 12-element frame that meet pairwise but have no common element
+PARTS12 = (0x0FF, 0xFF0, 0xF0F)
+
+
+def _three_sources_near_total_conflict(eps: float, k: int = 60, seed: int = 0):
+    """Three sources, each with k focal sets inside its part and eps on Θ: 1 − K ≈ 2 eps, and enough
+    focal sets for the dense form to be the one the cost model picks."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for part in PARTS12:
+        subs = np.array([s for s in range(1, F12.full + 1) if s & ~part == 0])
+        idx = rng.choice(len(subs), size=k, replace=False)
+        w = rng.random(k)
+        w = w / w.sum() * (1 - eps)
+        out.append(MassFunction.from_arrays(F12, np.append(subs[idx], F12.full), np.append(w, eps), normalize=True))
+    return out
+
+
+def _exact_con(ms) -> float:
+    rest = 1 - ebf.conjunctive_by_masses(*[m.to_exact() for m in ms])[0]
+    return math.log(rest.denominator) - math.log(rest.numerator)
+
+
+@pytest.mark.parametrize("eps", [1e-3, 8.5e-12, 5e-13, 5e-17, 1e-300])
+def test_conflict_is_accurate_under_near_total_conflict(eps):
+    """Before: inf at 1 − K = 1.7e-11 (here eps = 8.5e-12), 2e-5 and 0.19 nats off at 1e-12 and 1e-16."""
+    ms = _three_sources_near_total_conflict(eps)
+    assert R._dense_is_cheaper(tuple(ms))
+    assert math.isclose(ebf.conflict(*ms), _exact_con(ms), rel_tol=1e-13)
+    assert math.isclose(ebf.conflict(*ms, base=2), _exact_con(ms) / math.log(2), rel_tol=1e-13)
+
+
+def test_conflict_when_only_the_dense_form_is_affordable(monkeypatch):
+    monkeypatch.setattr(ebf.rules, "MAX_FALLBACK_PAIRS", 0)
+    ms = _three_sources_near_total_conflict(1e-2)  # 1 − K ≈ 0.02: the dense form resolves it
+    assert math.isclose(ebf.conflict(*ms), _exact_con(ms), rel_tol=1e-10)
+    with pytest.raises(ebf.AccuracyError, match="to_exact"):
+        ebf.conflict(*_three_sources_near_total_conflict(1e-11))
+
+
+@pytest.mark.parametrize("base", [1, 1.0, 0, -2.0, float("nan"), float("inf"), "2", True, [2]])
+def test_conflict_rejects_a_bad_base(base):
+    F = Frame("ab")
+    m = MassFunction(F, {"a": 0.5, "ab": 0.5})
+    with pytest.raises(ebf.ParameterError, match="base"):
+        ebf.conflict(m, m, base=base)
+    assert ebf.conflict(m, MassFunction(F, {"b": 0.5, "ab": 0.5}), base=2) == pytest.approx(-math.log2(0.75))
+
+
+@pytest.mark.parametrize("eps", [1e-5, 8.5e-12, 5e-13, 5e-17])
+def test_dense_conjunctive_keeps_the_non_empty_masses(eps):
+    """Before: the dense conjunctive dropped every non-empty mass near 1 − K ≈ 1e-11 and normalize()
+    then called the sources flatly contradictory."""
+    ms = _three_sources_near_total_conflict(eps)
+    oracle = ebf.dempster_by_masses(*[m.to_exact() for m in ms]).to_float()
+    conj = ebf.conjunctive(*ms)
+    assert conj.normalize().isclose(oracle, atol=1e-12)
+    assert ebf.dempster(*ms).isclose(oracle, atol=1e-12)
+
+
+@pytest.mark.parametrize("eps", [8.5e-12, 5e-13, 5e-17, 1e-300])
+def test_the_commonality_forms_keep_small_non_empty_masses(eps):
+    """Before: the commonality form dropped every non-empty mass below 1e-12 (and normalizing a partial
+    survivor set was off by 0.9); under near-total conflict those masses come from small commonalities
+    and are accurate far below 1e-12, so they are kept."""
+    ms = _three_sources_near_total_conflict(eps)
+    oracle = ebf.dempster_by_masses(*[m.to_exact() for m in ms]).to_float()
+    assert R.conjunctive_by_commonalities(*ms).normalize().isclose(oracle, atol=1e-12)
+    assert R.dempster_by_commonalities(*ms).isclose(oracle, atol=1e-12)
+
+
+def test_public_conjunctive_refuses_when_the_pairwise_fallback_is_too_large(monkeypatch):
+    monkeypatch.setattr(ebf.rules, "MAX_FALLBACK_PAIRS", 0)
+    with pytest.raises(ebf.AccuracyError, match="to_exact"):
+        ebf.conjunctive(*_three_sources_near_total_conflict(5e-13))
+
+
+def test_dense_flat_contradiction_is_still_exact():
+    """Truly contradictory inputs on the dense path: m(∅) = 1, Con = inf, Dempster undefined."""
+    rng = np.random.default_rng(3)
+    parts = (0x00F, 0x0F0, 0xF00)
+    ms = []
+    for part in parts:
+        subs = np.array([s for s in range(1, F12.full + 1) if s & ~part == 0])
+        w = rng.random(subs.size)
+        ms.append(MassFunction.from_arrays(F12, subs, w, normalize=True))
+    ms = ms + [ms[0]] * 40  # enough pairs for the dense form
+    assert R._dense_is_cheaper(tuple(ms))
+    assert ebf.conjunctive(*ms).isclose(MassFunction(F12, {0: 1.0}), atol=1e-12)
+    assert ebf.conflict(*ms) == math.inf
+    with pytest.raises(TotalConflictError):
+        ebf.dempster(*ms)
+
+
+def test_dempster_whose_products_underflow():
+    """Products of ε = 1e-170 masses fall below 1e-324. Before: TotalConflictError claiming every
+    intersection is empty. Exact: each of a, b, c keeps ε²(1 − ε) of the mass, Θ keeps ε³."""
+    F = Frame("abc")
+    eps = 1e-170
+    ms = [MassFunction(F, {x: 1 - eps, "abc": eps}) for x in "abc"]
+    for rule in (ebf.dempster, R.dempster_by_masses):
+        m = rule(*ms)
+        assert m.isclose(MassFunction(F, {"a": 1 / 3, "b": 1 / 3, "c": 1 / 3}), atol=1e-15)
+        assert m["abc"] == pytest.approx(eps / 3, rel=1e-12)
+    assert ebf.conflict(*ms) == pytest.approx(340 * math.log(10) - math.log(3), rel=1e-14)
+    # the float route agrees with the exact one on the representable part
+    ex = ebf.dempster(*[m.to_exact() for m in ms]).to_float()
+    assert ex.isclose(ebf.dempster(*ms), atol=1e-15)
+
+
+def test_cautious_overflow_is_an_accuracy_error():
+    """m(Θ) = 1e-40 on five elements: the float products of weights overflow. Before: "the m vector
+    contains NaN". Now AccuracyError naming the exact route, which works."""
+    F = Frame("abcde")
+    rng = np.random.default_rng(0)
+    v = rng.random(32)
+    v[0] = v[-1] = 0
+    v = v / v.sum() * (1 - 1e-40)
+    v[-1] = 1e-40
+    m1, m2 = MassFunction.from_dense(F, v), MassFunction(F, {"a": 0.5, "abcde": 0.5})
+    for rule in (ebf.cautious, R.cautious_by_weights):
+        with pytest.raises(ebf.AccuracyError, match=r"float range.*to_exact"):
+            rule(m1, m2)
+    exact = ebf.cautious(m1.to_exact(), m2.to_exact())
+    assert exact == R.cautious_by_simple_functions(m1.to_exact(), m2.to_exact())
+
+
+def test_float_conflict_mass_stays_in_the_unit_interval():
+    """Found by the fuzz suite: float K came out as 1 + 2 ulp (m2's masses sum to 1 + ulp)."""
+    F = Frame("abc")
+    m1 = MassFunction.from_arrays(F, [1, 7], [1.0, 1e-17])
+    m2 = MassFunction.from_arrays(F, [2, 4, 6], [0.0049751243781094535, 0.49751243781094534, 0.49751243781094534])
+    assert ebf.conjunctive(m1, m2)[0] > 1  # the rounding the clip guards against
+    assert ebf.conflict_mass(m1, m2) == 1.0
+
+
+def test_cautious_by_simple_functions_leaves_no_negative_rounding_noise():
+    """Found by the fuzz suite: m ∧ m for m = {a: 1 − 2e-13, b: 1e-13, ab: 1e-13} kept m(∅) = −1.1e-16."""
+    F = Frame("ab")
+    m = MassFunction.from_arrays(F, [1, 2, 3], [1 - 2e-13, 1e-13, 1e-13])
+    for rule in (R.cautious_by_simple_functions, R.cautious_by_weights, ebf.cautious):
+        c = rule(m, m)
+        assert np.all(c.masses > 0) and c.isclose(m, atol=1e-12)
+
+
+def test_cautious_by_simple_functions_refuses_visible_cancellation():
+    """Found by the fuzz suite: weights near 1e7 made the float definitional form lose 1.4e-9 of the
+    total mass (the sum of the result was 1 − 1.4e-9). The weights form stays accurate."""
+    F = Frame("abcd")
+    m1 = MassFunction.from_arrays(F, [1, 2, 3, 4, 15], [0.24999999375000015] * 4 + [2.4999999375000013e-08])
+    m2 = MassFunction.from_arrays(F, [1, 4, 15], [0.4999999750000013, 0.4999999750000013, 4.999999750000013e-08])
+    with pytest.raises(ebf.AccuracyError, match="cautious_by_weights"):
+        R.cautious_by_simple_functions(m1, m2)
+    exact = ebf.cautious(m1.to_exact(), m2.to_exact())
+    assert exact == R.cautious_by_simple_functions(m1.to_exact(), m2.to_exact())
+    assert ebf.cautious(m1, m2).isclose(exact.to_float(), atol=1e-13)
