@@ -1,7 +1,14 @@
 """Evidential FastSLAM (thesis Sect. 4.3, Fig. 4.2; the factorization of Eq. 4.10 is proved in Sect. A.2).
 
 K particles, each a path hypothesis x_{0:t}^{[k]} and an evidential grid map m[x_{0:t}^{[k]}, z_{0:t}]
-(:mod:`ebf.gridmap`). One step, for a scan z_t and the controls since the previous scan:
+(:mod:`ebf.slam.gridmap`). This is the Rao–Blackwellized factorization of Sect. 4.2.1 carried over to
+belief functions: the probabilistic posterior over paths and maps factors into a path posterior times
+independent cell posteriors (Eq. 4.7–4.8); evidentially, the joint belief on paths × maps has a
+*probabilistic* path marginal (Eq. 4.9), which the particles sample, and a map belief per path. The
+path posterior follows from the motion model p(x_t | x_{t−1}, u_t) (Eq. 4.11–4.12) and, by Dempster's
+rule with the map evidence and the GBT, is proportional to the scan's plausibility given the path and
+the earlier scans (Eq. 4.14–4.17, derivation of the importance weight 4.13). One step, for a scan z_t
+and the controls since the previous scan:
 
 1. prediction (Eq. 4.12): each pose is moved through the controls by the motion model (4.24)–(4.28);
 2. importance weight (Eq. 4.13, 4.18): w^{[k]} = Π_sonars pl[x_{0:t}^{[k]}, z_{0:t−1}](z_{t,l}) (4.41)–(4.49),
@@ -15,7 +22,7 @@ K particles, each a path hypothesis x_{0:t}^{[k]} and an evidential grid map m[x
 Rules: ``"conjunctive"``, ``"dempster"``, ``"yager"`` (= ``"dubois_prade"``), ``"cautious"`` and
 ``"bayesian"`` (Sect. 4.5: map prior and inverse model pignistically transformed, then Dempster's
 rule — this is probabilistic FastSLAM with an occupancy grid, the reduction of Sect. 4.1, tested
-against an independent probabilistic implementation in ``tests/test_slam.py``).
+against an independent probabilistic implementation in ``tests/slam/test_fastslam.py``).
 
 Maps are shared until written (:class:`TiledMaps`): the grid is cut into square tiles of
 ``tile`` × ``tile`` cells, each particle holds a table of tile ids into one pool, and resampling
@@ -25,12 +32,12 @@ map — and all particles start out sharing one prior tile. Paths are not copied
 stores the poses and the parent of every particle, and a path is read back through the parents.
 
 How a step stays fast (K = 100, 8 sonars, 15 cm cells: ≈ 230 000 cone cells): the cells of a cone
-come from a table of candidate offsets per direction of its axis (:func:`ebf.sonar.sonar_cones`);
+come from a table of candidate offsets per direction of its axis (:func:`ebf.slam.sonar_cones`);
 each cone ends ``TAIL_SIGMAS`` = 10 σ_z behind its reading, where the cause plausibility is below
 e^{−50} and a cell changes neither the weight nor its own masses beyond double-precision rounding;
 the K·B cones are processed in groups of similar length, so padding and temporaries stay small;
 the weight (closed form of Eq. 4.47–4.49) and the inverse model share the cause plausibilities;
-the combination rules run on the four mass channels directly (:func:`ebf.gridmap.combine_channels`).
+the combination rules run on the four mass channels directly (:func:`ebf.slam.combine_channels`).
 Everything stays float64, so that conjunctive and Dempster runs with one seed give identical
 particle trajectories (their weights agree to rounding, ~10⁻¹⁶, and a resampling draw flips only
 if a uniform number falls within that distance of a cumulative weight).
@@ -390,10 +397,10 @@ class EvidentialFastSLAM:
     ----------
     grid : GridSpec
         The map geometry.
-    n_particles : int
-        K.
+    K : int
+        Number of particles K.
     rule : str
-        Map update rule, one of :data:`ebf.gridmap.RULES`.
+        Map update rule, one of :data:`ebf.slam.gridmap.RULES`.
     rng : numpy.random.Generator
         Source of all randomness (prediction noise and resampling).
     start : array (3,)
@@ -413,13 +420,13 @@ class EvidentialFastSLAM:
         speed setting only: the results do not depend on it).
     """
 
-    def __init__(self, grid: GridSpec, n_particles: int, rule: str, rng: np.random.Generator, start: ArrayLike = (0.0, 0.0, 0.0),
+    def __init__(self, grid: GridSpec, K: int, rule: str, rng: np.random.Generator, start: ArrayLike = (0.0, 0.0, 0.0),
                  mounts: ArrayLike | None = None, sonar: SonarModel = SonarModel(), motion: MotionModel = MotionModel(), dt: float = 0.015,
                  resampling: str = "multinomial", ess_threshold: float | None = None, tile: int = 8,
                  chunk_cells: int = 16384):
         check_option(rule, RULES, "rule")
         check_rng(rng)
-        n_particles = check_count(n_particles, "n_particles", 1)
+        K = check_count(K, "K (the number of particles)", 1)
         check_option(resampling, RESAMPLING_METHODS, "resampling")
         if ess_threshold is not None:
             ess_threshold = check_real(ess_threshold, "ess_threshold", low=0, high=1, low_open=True)
@@ -430,7 +437,7 @@ class EvidentialFastSLAM:
         start = as_finite_array(start, "start pose", shape=(3,))
         if mounts is not None:
             mounts = as_finite_array(mounts, "mounts", ndim=1)
-        self.grid, self.K, self.rule, self.rng = grid, n_particles, rule, rng
+        self.grid, self.K, self.rule, self.rng = grid, K, rule, rng
         self.mounts = checked_mounts(eight_sonar_mounts() if mounts is None else mounts, sonar)
         self.sonar, self.motion = sonar, motion
         self.dt = check_real(dt, "dt", low=0, low_open=True)
@@ -788,7 +795,7 @@ def _scan_count(run: SlamRun, n_scans) -> int:
     return min(check_count(n_scans, "n_scans", 1), run.n_scans)
 
 
-def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator, n_scans: int | None = None,
+def run_slam(run: SlamRun, K: int, rule: str, rng: np.random.Generator, n_scans: int | None = None,
              progress: bool = False, keep: dict | None = None, **options: Any) -> SlamResult:
     """Run evidential FastSLAM (Fig. 4.2) over a recorded run.
 
@@ -800,7 +807,7 @@ def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator
     run : SlamRun
         The run (``data_generators.sonar_world.simulate``); the filter sees its controls, scans,
         mounts, Δt and start pose only.
-    n_particles : int
+    K : int
         K ≥ 1.
     rule : str
         Map-update rule (:data:`ebf.slam.RULES`).
@@ -826,7 +833,7 @@ def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator
     """
     run = _checked_run(run)
     n = _scan_count(run, n_scans)
-    slam = EvidentialFastSLAM(run.grid, n_particles, rule, rng, start=run.poses[0], mounts=run.mounts, dt=run.dt,
+    slam = EvidentialFastSLAM(run.grid, K, rule, rng, start=run.poses[0], mounts=run.mounts, dt=run.dt,
                               **options)
     if slam.sonar.z_max != run.z_max:
         raise EBFError(f"the sonar model's z_max ({slam.sonar.z_max}) differs from the run's ({run.z_max}); "
@@ -852,7 +859,7 @@ def run_slam(run: SlamRun, n_particles: int, rule: str, rng: np.random.Generator
                       np.array(d["survivors"]), lineage_counts(slam)[1:])
 
 
-def slam_repetition(run: SlamRun, n_particles: int, rule: str, seed: int, n_scans: int | None = None,
+def slam_repetition(run: SlamRun, K: int, rule: str, seed: int, n_scans: int | None = None,
                     **options: Any) -> SlamResult:
     """One repetition of an experiment: :func:`run_slam` with ``np.random.default_rng(seed)``.
 
@@ -862,7 +869,7 @@ def slam_repetition(run: SlamRun, n_particles: int, rule: str, seed: int, n_scan
 
     Parameters
     ----------
-    run, n_particles, rule, n_scans, **options
+    run, K, rule, n_scans, **options
         As for :func:`run_slam`.
     seed : int
         Seed of the filter's generator.
@@ -881,7 +888,7 @@ def slam_repetition(run: SlamRun, n_particles: int, rule: str, seed: int, n_scan
     >>> import ebf  # doctest: +SKIP
     >>> ebf.run_repetitions(ebf.slam.slam_repetition, [(run, 10, "conjunctive", s) for s in range(4)])  # doctest: +SKIP
     """
-    return run_slam(run, n_particles, rule, np.random.default_rng(check_count(seed, "seed", 0)), n_scans, **options)
+    return run_slam(run, K, rule, np.random.default_rng(check_count(seed, "seed", 0)), n_scans, **options)
 
 
 def lineage_counts(slam: EvidentialFastSLAM) -> np.ndarray:

@@ -198,11 +198,11 @@ def sample_motion(poses: ArrayLike, control: ArrayLike, dt: float, model: Motion
     return mean + rng.standard_normal(mean.shape) * scale
 
 
-def sample_paths(start: ArrayLike, controls: ArrayLike, dt: float, model: MotionModel, n_paths: int,
+def sample_paths(start: ArrayLike, controls: ArrayLike, dt: float, model: MotionModel, K: int,
                  rng: np.random.Generator) -> np.ndarray:
-    """``n_paths`` paths x_{0:T} drawn from the motion model alone (Eq. 4.25–4.28), all at once.
+    """``K`` paths x_{0:T} drawn from the motion model alone (Eq. 4.25–4.28), all at once.
 
-    The draws are those of T calls of :func:`sample_motion` on ``n_paths`` poses with the same
+    The draws are those of T calls of :func:`sample_motion` on ``K`` poses with the same
     ``rng`` (one (n, 3) block of normals per control), but computed as cumulative sums over time:
     the heading after control t is φ₀ + Σ_{i≤t}(ω_i Δt + ε_φ,i), and step t translates along the
     heading before its noise, φ_{t−1} + ω_t Δt (g turns, then drives, Eq. 4.24).
@@ -221,7 +221,7 @@ def sample_paths(start: ArrayLike, controls: ArrayLike, dt: float, model: Motion
         Δt in seconds, finite and ≥ 0.
     model : MotionModel
         The noise of Eq. (4.27).
-    n_paths : int
+    K : int
         Number of paths, at least 1.
     rng : numpy.random.Generator
         The source of the noise.
@@ -229,20 +229,20 @@ def sample_paths(start: ArrayLike, controls: ArrayLike, dt: float, model: Motion
     Returns
     -------
     numpy.ndarray
-        Shape (T + 1, n_paths, 3); entry 0 is ``start``.
+        Shape (T + 1, K, 3); entry 0 is ``start``.
 
     Raises
     ------
     ShapeError
         A start that is not one finite pose, controls that are not a finite (T, 2) array.
     EBFError
-        A bad ``dt``, ``n_paths`` < 1, or a ``model`` that is not a :class:`MotionModel`.
+        A bad ``dt``, ``K`` < 1, or a ``model`` that is not a :class:`MotionModel`.
     RandomStateError
         ``rng`` is not a Generator.
     """
     check_rng(rng)
     model = _check_model(model)
-    n = check_count(n_paths, "n_paths", 1)
+    n = check_count(K, "K (the number of paths)", 1)
     start = as_finite_array(start, "start")
     if start.shape != (3,):
         raise ShapeError(f"start must be one pose (x, y, φ), got shape {start.shape}")

@@ -274,16 +274,16 @@ G4 = ebf.slam.GridSpec((20, 20), 0.5)
     ({"dt": -0.1}, ebf.EBFError, "dt must be >"),
     ({"dt": float("nan")}, ebf.EBFError, "dt must be finite"),
     ({"mounts": [0.0, np.nan]}, ebf.ShapeError, "mounts must be finite"),
-    ({"n_particles": 0}, ebf.EBFError, "n_particles must be >= 1"),
-    ({"n_particles": 2.5}, ebf.EBFError, "n_particles must be an integer"),
+    ({"K": 0}, ebf.EBFError, r"K \(the number of particles\) must be >= 1"),
+    ({"K": 2.5}, ebf.EBFError, r"K \(the number of particles\) must be an integer"),
     ({"ess_threshold": float("nan")}, ebf.EBFError, "ess_threshold must be finite"),
     ({"resampling": "stratified"}, ebf.OptionError, "resampling"),
 ])
 def test_filter_rejects_bad_construction(kwargs, error, match):
     # regression (issue 11): these used to run on silently with NaN poses
-    args = {"n_particles": 3, "start": (5.0, 5.0, 0.0)} | kwargs
+    args = {"K": 3, "start": (5.0, 5.0, 0.0)} | kwargs
     with pytest.raises(error, match=match):
-        ebf.slam.EvidentialFastSLAM(G4, args.pop("n_particles"), "conjunctive", np.random.default_rng(0), **args)
+        ebf.slam.EvidentialFastSLAM(G4, args.pop("K"), "conjunctive", np.random.default_rng(0), **args)
 
 
 def test_filter_rejects_bad_controls_and_indices():

@@ -95,7 +95,7 @@ def test_sample_paths_spread_grows_with_time():
         assert abs(end[:, j].var(ddof=1) - var) <= 5 * var * np.sqrt(2 / (n - 1))
     with pytest.raises(ebf.EBFError, match="Generator"):
         ebf.slam.sample_paths(np.zeros(3), np.zeros((3, 2)), dt, model, 2, 0)
-    with pytest.raises(ebf.EBFError, match="n_paths"):
+    with pytest.raises(ebf.EBFError, match="number of paths"):
         ebf.slam.sample_paths(np.zeros(3), np.zeros((3, 2)), dt, model, 0, np.random.default_rng(0))
     with pytest.raises(ebf.EBFError, match="start"):
         ebf.slam.sample_paths(np.zeros(2), np.zeros((3, 2)), dt, model, 2, np.random.default_rng(0))
