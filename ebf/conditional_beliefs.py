@@ -19,7 +19,8 @@ from .errors import MassError, SubsetError, TotalConflictError
 from .frame import SubsetLike
 from .mass import MassFunction, same_frame
 from .rules import disjunctive, disjunctive_by_masses
-from .conditioning import condition, require_mass_function
+from .conditioning import condition
+from .mass import require_mass_function
 from .validation import check_option
 from . import transforms as T
 

@@ -19,41 +19,10 @@ import numpy as np
 
 from .errors import MassError, OptionError, TotalConflictError
 from .frame import SubsetLike
-from .mass import MassFunction
+from .mass import MassFunction, require_mass_function
 from .rules import conjunctive_by_masses, dempster_by_masses
 
-__all__ = ["condition", "condition_by_combination", "conditional_plausibility", "require_mass_function"]
-
-
-def require_mass_function(m: Any, name: str = "m") -> MassFunction:
-    """Return ``m`` if it is a :class:`~ebf.MassFunction`, else raise :class:`~ebf.MassError`.
-
-    Parameters
-    ----------
-    m : object
-        The argument to check.
-    name : str
-        The parameter's name, for the message.
-
-    Returns
-    -------
-    MassFunction
-        ``m`` itself.
-
-    Raises
-    ------
-    MassError
-        If ``m`` is not a MassFunction (e.g. a dict of masses, or None).
-
-    Examples
-    --------
-    >>> require_mass_function(MassFunction("ab", {"a": 1}))["a"]
-    Fraction(1, 1)
-    """
-    if not isinstance(m, MassFunction):
-        raise MassError(f"{name} must be an ebf.MassFunction, got {type(m).__name__}; "
-                        f"build one with ebf.MassFunction(frame, {{subset: mass, ...}})")
-    return m
+__all__ = ["condition", "condition_by_combination", "conditional_plausibility"]
 
 
 def _check_flag(value: Any, name: str) -> bool:

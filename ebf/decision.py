@@ -9,7 +9,7 @@ from typing import Any, Union
 
 import numpy as np
 
-from .conditioning import require_mass_function
+from .mass import require_mass_function
 from .errors import AccuracyError, ShapeError, SubsetError, TotalConflictError
 from .frame import masks_to_bool, popcount
 from .mass import MassFunction

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .conditioning import require_mass_function
+from .mass import require_mass_function
 from .errors import MassError
 from .mass import MassFunction
 

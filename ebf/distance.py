@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .conditioning import require_mass_function
+from .mass import require_mass_function
 from .mass import MassFunction, same_frame
 
 __all__ = ["euclidean_distance"]

@@ -27,7 +27,7 @@ from typing import Any, Union
 
 import numpy as np
 
-from .conditioning import require_mass_function
+from .mass import require_mass_function
 from .errors import AccuracyError, LikelihoodError, OptionError, ShapeError, TotalConflictError
 from .frame import Frame, masks_to_bool, mask_dtype
 from .mass import ZERO_TOL, MassFunction, as_frame

@@ -13,7 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from .conditioning import condition, require_mass_function
+from .conditioning import condition
+from .mass import require_mass_function
 from .errors import FrameError, FrameTooLargeError
 from .mass import MassFunction
 from .product import ProductFrame, cylinder, marginalize, rectangle, vacuous_extension, as_product_frame

@@ -28,7 +28,7 @@ from .frame import Frame, SubsetLike, mask_dtype, popcount
 from .validation import as_masses, check_count, check_option, check_real
 from . import transforms as T
 
-__all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame"]
+__all__ = ["MassFunction", "SUM_TOL", "ZERO_TOL", "REPRESENTATIONS", "as_frame", "same_frame", "require_mass_function"]
 
 #: a float mass function's masses must sum to 1 within this absolute tolerance
 SUM_TOL = 1e-9
@@ -65,6 +65,37 @@ def as_frame(frame: Frame | str | Iterable) -> Frame:
     return frame if isinstance(frame, Frame) else Frame(frame)
 
 
+def require_mass_function(m: Any, name: str = "m") -> MassFunction:
+    """Return ``m`` if it is a :class:`~ebf.MassFunction`, else raise :class:`~ebf.MassError`.
+
+    Parameters
+    ----------
+    m : object
+        The argument to check.
+    name : str
+        The parameter's name, for the message.
+
+    Returns
+    -------
+    MassFunction
+        ``m`` itself.
+
+    Raises
+    ------
+    MassError
+        If ``m`` is not a MassFunction (e.g. a dict of masses, or None).
+
+    Examples
+    --------
+    >>> require_mass_function(MassFunction("ab", {"a": 1}))["a"]
+    Fraction(1, 1)
+    """
+    if not isinstance(m, MassFunction):
+        raise MassError(f"{name} must be an ebf.MassFunction, got {type(m).__name__}; "
+                        f"build one with ebf.MassFunction(frame, {{subset: mass, ...}})")
+    return m
+
+
 def same_frame(*ms: "MassFunction") -> Frame:
     """The common frame of ``ms``; :class:`FrameMismatchError` if they differ.
 
@@ -91,10 +122,8 @@ def same_frame(*ms: "MassFunction") -> Frame:
     >>> same_frame(m, m)
     Frame('ab')
     """
-    for m in ms:
-        if not isinstance(m, MassFunction):
-            raise MassError(f"expected a MassFunction, got {type(m).__name__}; build one with "
-                            "ebf.MassFunction(frame, {subset: mass, ...})")
+    for i, m in enumerate(ms):
+        require_mass_function(m, f"argument {i + 1}")
     frame = ms[0].frame
     for m in ms[1:]:
         if m.frame != frame:

@@ -18,7 +18,7 @@ import numpy as np
 from .errors import FrameError, FrameMismatchError, SubsetError
 from .frame import Frame, SubsetLike, bool_to_masks, masks_to_bool
 from .mass import MassFunction, as_frame
-from .conditioning import require_mass_function
+from .mass import require_mass_function
 
 __all__ = ["ProductFrame", "product_frame", "as_product_frame", "vacuous_extension", "marginalize", "cylinder", "rectangle"]
 

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .conditioning import require_mass_function
+from .mass import require_mass_function
 from .errors import FrameTooLargeError, MassError, OptionError, SubsetError
 from .frame import popcount
 from .validation import as_probability_vector

@@ -312,13 +312,13 @@ def test_combine_dispatch():
     assert ebf.combine([m, m], "yager") == ebf.yager(m, m)
     with pytest.raises(ebf.OptionError, match="unknown rule='bogus'; use one of 'conjunctive'"):
         ebf.combine([m, m], "bogus")
-    with pytest.raises(ebf.MassError, match="expected a MassFunction, got str"):
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction, got str"):
         ebf.conjunctive(m, "not a mass function")
     with pytest.raises(ebf.MassError, match="at least one mass function"):
         ebf.combine([])
     with pytest.raises(ebf.MassError, match="iterable of mass functions"):
         ebf.combine(3)
-    with pytest.raises(ebf.MassError, match="expected a MassFunction"):
+    with pytest.raises(ebf.MassError, match="must be an ebf.MassFunction"):
         ebf.combine([m, "x"], "yager")
 
 
