@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from .errors import OptionError, ShapeError
+from .validation import as_finite_array
 
-__all__ = ["run_repetitions", "default_workers"]
+__all__ = ["run_repetitions", "default_workers", "paired_difference"]
 
 
 def default_workers() -> int:
@@ -118,3 +119,42 @@ def run_repetitions(fn: Callable[..., Any], runs: Iterable[Sequence[Any]], execu
         return [fn(*r) for r in runs]
     with ProcessPoolExecutor(max_workers=min(n, len(runs))) as pool:
         return list(pool.map(_call, [fn] * len(runs), runs))
+
+
+def _scores(a: Any) -> np.ndarray:
+    arr = np.asarray(a)
+    return arr.astype(float) if arr.dtype == bool else arr  # correctness as 0/1
+
+
+def paired_difference(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> tuple[float, float]:
+    """Mean of a − b over paired items and its standard error (the spread of the per-item differences).
+
+    Used to compare two methods on the same runs or test items (Fig. 4.13, 5.11–5.13): the per-item differences
+    remove the variation between items that both methods share.
+
+    Parameters
+    ----------
+    a, b : arrays (N,)
+        Per-item scores (e.g. correctness as 0/1) of two methods on the same N ≥ 2 items.
+
+    Returns
+    -------
+    (mean, se) : floats
+        mean(a − b) and std(a − b, ddof=1) / √N.
+
+    Raises
+    ------
+    ShapeError
+        Shapes differ, fewer than 2 items, or non-finite entries.
+
+    Examples
+    --------
+    >>> paired_difference([1, 1, 0, 1], [0, 1, 0, 0])
+    (0.5, 0.2886751345948129)
+    """
+    x = as_finite_array(_scores(a), "a", ndim=1)
+    y = as_finite_array(_scores(b), "b", ndim=1)
+    if x.shape != y.shape or x.size < 2:
+        raise ShapeError(f"a and b must be paired scores of the same N >= 2 items, got shapes {x.shape} and {y.shape}")
+    d = x - y
+    return float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size))

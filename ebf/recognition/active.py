@@ -19,7 +19,7 @@ threshold (0.99 in Sect. 5.5.4) or every action has been performed.
 * :func:`recognition_curves` / :func:`classify` — many test items at once, vectorised over items
   (Fig. 5.11–5.13); :func:`nearest_neighbour` — the NN baseline of Fig. 5.12.
 * :func:`evaluate` — cross-validated correctness (Sect. 5.5.5), a module-level function that
-  :func:`ebf.run_repetitions` can spread over processes; :func:`paired_difference` — the mean
+  :func:`ebf.run_repetitions` can spread over processes; :func:`ebf.paired_difference` — the mean
   difference of two methods' correctness on the same items and its paired standard error.
 
 Throughout, the model is an array ``pl`` of shape (|Θ|, |Θ_u|, |Θ_z|) and a test item is the
@@ -49,7 +49,7 @@ from .learning import singleton_plausibilities
 __all__ = [
     "METHODS", "STRATEGIES", "RecognitionData", "sensorimotor_model", "sensorimotor_histograms", "RecognitionRun",
     "recognize", "recognition_curves", "classify", "nearest_neighbour", "stratified_folds", "evaluate",
-    "evaluate_curves", "paired_difference",
+    "evaluate_curves",
 ]
 
 #: the constructions of Sect. 5.4 usable on large feature frames (|Θ_z| = 100), by their names in
@@ -942,40 +942,3 @@ def evaluate_curves(data: RecognitionData, method: str, sample_count: int, folds
     return {"items": keep, **{k: v[keep] for k, v in out.items()}}
 
 
-def _scores(a: Any) -> np.ndarray:
-    arr = np.asarray(a)
-    return arr.astype(float) if arr.dtype == bool else arr  # correctness as 0/1
-
-
-def paired_difference(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> tuple[float, float]:
-    """Mean of a − b over paired items and its standard error (the spread of the per-item differences).
-
-    Used to compare two methods on the same test items (Fig. 5.11–5.13): the per-item differences
-    remove the variation between items that both methods share.
-
-    Parameters
-    ----------
-    a, b : arrays (N,)
-        Per-item scores (e.g. correctness as 0/1) of two methods on the same N ≥ 2 items.
-
-    Returns
-    -------
-    (mean, se) : floats
-        mean(a − b) and std(a − b, ddof=1) / √N.
-
-    Raises
-    ------
-    ShapeError
-        Shapes differ, fewer than 2 items, or non-finite entries.
-
-    Examples
-    --------
-    >>> paired_difference([1, 1, 0, 1], [0, 1, 0, 0])
-    (0.5, 0.2886751345948129)
-    """
-    x = as_finite_array(_scores(a), "a", ndim=1)
-    y = as_finite_array(_scores(b), "b", ndim=1)
-    if x.shape != y.shape or x.size < 2:
-        raise ShapeError(f"a and b must be paired scores of the same N >= 2 items, got shapes {x.shape} and {y.shape}")
-    d = x - y
-    return float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size))

@@ -40,8 +40,8 @@ COVERS = {
         "feature_plausibility", "feature_distribution", "feature_distribution_exact", "feature_distribution_sampled",
         "expected_gain", "expected_gain_sampled", "gbt_expected_gain", "choose_action", "ranking_agreement",
         "RecognitionData", "sensorimotor_model", "sensorimotor_histograms", "RecognitionRun", "recognize",
-        "recognition_curves", "classify", "nearest_neighbour", "stratified_folds", "evaluate", "evaluate_curves",
-        "paired_difference")),
+        "recognition_curves", "classify", "nearest_neighbour", "stratified_folds", "evaluate", "evaluate_curves")),
+    "ebf.paired_difference",
     *("ebf.plotting." + n for n in ebf.plotting.recognition.__all__),
     *("data_generators.naive_bayes." + n for n in naive_bayes.__all__),
     *("data_generators.sensorimotor." + n for n in sensorimotor.__all__ if n != "CLASS_NAMES"),
@@ -397,7 +397,7 @@ def test_cross_validated_evaluation(data):
     counts = ebf.recognition.sensorimotor_histograms(ds.labels, ds.grid_features, ds.grid_actions, K,
                                                      np.random.default_rng(2), n_classes=3, n_actions=3, n_features=4)
     assert np.all(counts.sum(axis=(1, 2)) == K)
-    d, se = ebf.recognition.paired_difference(correct, correct[::-1])
+    d, se = ebf.paired_difference(correct, correct[::-1])
     assert abs(d) <= 1 and se >= 0
     X = ds.action_descriptors.reshape(ds.n_images, -1) + np.arange(ds.n_images)[:, None]
     assert np.array_equal(ebf.recognition.nearest_neighbour(X, ds.labels, X), ds.labels)
@@ -413,8 +413,8 @@ def test_cross_validated_evaluation(data):
              n_classes=2, n_actions=3, n_features=4)
     _rejects(ebf.recognition.nearest_neighbour, X, ds.labels, X[:, :1])
     _rejects(ebf.recognition.nearest_neighbour, np.full_like(X, np.nan), ds.labels, X)
-    _rejects(ebf.recognition.paired_difference, [1.0], [0.0])
-    _rejects(ebf.recognition.paired_difference, [1.0, np.nan], [0.0, 1.0])
+    _rejects(ebf.paired_difference, [1.0], [0.0])
+    _rejects(ebf.paired_difference, [1.0, np.nan], [0.0, 1.0])
 
 
 @fuzz

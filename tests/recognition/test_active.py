@@ -203,13 +203,13 @@ def test_total_conflict_is_the_same_error_for_every_back_end():
 
 
 def test_paired_difference():
-    m, se = ebf.recognition.paired_difference([1, 1, 0, 1], [0, 1, 0, 0])
+    m, se = ebf.paired_difference([1, 1, 0, 1], [0, 1, 0, 0])
     d = np.array([1, 0, 0, 1.0])
     assert m == pytest.approx(d.mean()) and se == pytest.approx(d.std(ddof=1) / 2)
-    m, se = ebf.recognition.paired_difference(np.array([True, False]), np.array([True, False]))
+    m, se = ebf.paired_difference(np.array([True, False]), np.array([True, False]))
     assert m == 0 and se == 0
     with pytest.raises(ebf.ShapeError):
-        ebf.recognition.paired_difference([1.0], [0.0])
+        ebf.paired_difference([1.0], [0.0])
 
 
 def test_evaluate_through_run_repetitions_equals_serial():
