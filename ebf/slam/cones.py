@@ -25,8 +25,8 @@ from ..validation import as_finite_array, check_count, check_real
 from .gridmap import GridSpec
 from .sonar import SonarModel
 
-__all__ = ["Cones", "ConeGeometry", "eight_sonar_mounts", "checked_mounts", "candidate_widths", "cone_geometry",
-           "cone_rows", "sonar_cones"]
+__all__ = ["Cones", "ConeGeometry", "CandidateTable", "eight_sonar_mounts", "checked_mounts", "candidate_table",
+           "candidate_widths", "cone_geometry", "cone_rows", "sonar_cones"]
 
 
 class Cones(NamedTuple):
@@ -171,6 +171,65 @@ class ConeGeometry(NamedTuple):
     flat: np.ndarray
     d: np.ndarray
     bearing: np.ndarray
+
+
+class CandidateTable(NamedTuple):
+    """The candidate cells of a cone per direction of its axis (read-only, cached per geometry).
+
+    Row h lists, in order of distance from the sensor's cell centre, every cell offset whose centre
+    can lie inside a cone whose axis falls in direction bin h (0.5° bins from −π), for any sensor
+    position inside its cell; rows are padded with a far-away sentinel offset.
+
+    Attributes
+    ----------
+    dx, dy : numpy.ndarray (n_bins, M) of float32
+        Offsets of the candidates' centres from the sensor's cell centre, in metres.
+    dr, dc : numpy.ndarray (n_bins, M) of int32
+        The same offsets in rows and columns.
+    distance : numpy.ndarray (n_bins, M) of float
+        |(dx, dy)|, non-decreasing along each row.
+    reach : int
+        The largest row or column offset of a real candidate.
+    """
+
+    dx: np.ndarray
+    dy: np.ndarray
+    dr: np.ndarray
+    dc: np.ndarray
+    distance: np.ndarray
+    reach: int
+
+
+def candidate_table(resolution: float, z_max: float, half_angle: float) -> CandidateTable:
+    """The table of candidate cells that :func:`cone_geometry` and the compiled SLAM step test per cone.
+
+    Parameters
+    ----------
+    resolution : float
+        Cell size in metres (> 0).
+    z_max : float
+        Maximum range in metres (> 0, Eq. 4.5).
+    half_angle : float
+        Half the opening angle of a cone, in (0, π) radians.
+
+    Returns
+    -------
+    CandidateTable
+
+    Raises
+    ------
+    EBFError
+        Numbers that are not finite or out of range, or a range of more than ~1000 cells.
+    """
+    return _candidate_table(*_check_geometry(resolution, z_max, half_angle))
+
+
+@lru_cache(maxsize=8)
+def _candidate_table(resolution: float, z_max: float, half_angle: float) -> CandidateTable:
+    t_dx, t_dy, t_dr, t_dc, reach = _cone_candidates(resolution, z_max, half_angle)
+    distance = np.hypot(t_dx.astype(float), t_dy.astype(float))
+    distance.setflags(write=False)
+    return CandidateTable(t_dx, t_dy, t_dr, t_dc, distance, int(reach))
 
 
 def candidate_widths(resolution: float, z_max: float, half_angle: float) -> np.ndarray:

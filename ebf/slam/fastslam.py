@@ -54,19 +54,23 @@ from numpy.typing import ArrayLike
 
 import numpy as np
 
-from ..errors import EBFError, ShapeError
+from ..errors import AccuracyError, DogmaticError, EBFError, MassError, ShapeError, TotalConflictError
 from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, check_cells, normalize_channels, bayesian_prior_map, combine_channels,
                       pignistic_occupancy, vacuous_map)
 from .motion import MotionModel, sample_motion
 from ..samples import RESAMPLING_METHODS, effective_sample_size
 from ..samples import resample as resample_weights
-from .cones import candidate_widths, checked_mounts, cone_geometry, cone_rows, eight_sonar_mounts, sonar_cones
+from .cones import candidate_table, candidate_widths, checked_mounts, cone_geometry, cone_rows, eight_sonar_mounts, sonar_cones
+from . import compiled
 from .sonar import (SonarModel, border_discount, cause_plausibility, importance_weight, importance_weight_kernel,
                     inverse_model_kernel)
 from ..validation import as_finite_array, check_count, check_index, check_option, check_real, check_rng
 
 #: cones end this many σ_z behind their reading (see EvidentialFastSLAM._weigh_and_update)
 TAIL_SIGMAS = 10.0
+
+#: the two implementations of the correction step (:class:`EvidentialFastSLAM` ``backend``)
+BACKENDS = ("compiled", "numpy")
 
 __all__ = ["SlamRun", "EvidentialFastSLAM", "TiledMaps", "SlamResult", "run_slam", "slam_repetition",
            "position_errors", "map_accuracy", "covered_cells", "map_from_known_poses", "scan_plausibility",
@@ -276,6 +280,18 @@ class TiledMaps:
         self.ref = np.bincount(self.table.ravel(), minlength=len(self.pool))
         self.ref[0] = 1 << 40          # the scratch tile is never free
 
+    def grow(self, n: int) -> None:
+        """Make room for at least ``n`` more free tiles in the pool (it at least doubles)."""
+        free = int(np.sum(self.ref == 0))
+        if free >= n:
+            return
+        old = len(self.pool)
+        size = max(2 * old, old + n - free)
+        pool = np.empty((size,) + self.pool.shape[1:])
+        pool[:old] = self.pool
+        self.pool = pool
+        self.ref = np.concatenate((self.ref, np.zeros(size - old, dtype=self.ref.dtype)))
+
     def _allocate(self, n: int) -> np.ndarray:
         free = np.flatnonzero(self.ref == 0)
         if len(free) < n:
@@ -417,13 +433,20 @@ class EvidentialFastSLAM:
         Side (cells) of the tiles the maps share until written (:class:`TiledMaps`).
     chunk_cells : int
         The K·B cones of a step are processed in groups of about this many candidate cells (a
-        speed setting only: the results do not depend on it).
+        speed setting of the numpy backend only: the results do not depend on it).
+    backend : {"compiled", "numpy"}
+        How the correction step is computed: one compiled loop over the cones
+        (:mod:`ebf.slam.compiled`, numba; the default, about three times faster) or the vectorised
+        numpy kernels of :mod:`ebf.slam.cones`, :mod:`ebf.slam.sonar` and :mod:`ebf.slam.gridmap`
+        (the reference). Both compute the same formulas; they differ by rounding (~10⁻¹⁵), so
+        their trajectories agree until a resampling draw falls within that distance of a
+        cumulative weight.
     """
 
     def __init__(self, grid: GridSpec, K: int, rule: str, rng: np.random.Generator, start: ArrayLike = (0.0, 0.0, 0.0),
                  mounts: ArrayLike | None = None, sonar: SonarModel = SonarModel(), motion: MotionModel = MotionModel(), dt: float = 0.015,
                  resampling: str = "multinomial", ess_threshold: float | None = None, tile: int = 8,
-                 chunk_cells: int = 16384):
+                 chunk_cells: int = 16384, backend: str = "compiled"):
         check_option(rule, RULES, "rule")
         check_rng(rng)
         K = check_count(K, "K (the number of particles)", 1)
@@ -445,6 +468,7 @@ class EvidentialFastSLAM:
         prior = bayesian_prior_map(1)[0] if rule == "bayesian" else vacuous_map(1)[0]
         self.store = TiledMaps(grid, self.K, prior, check_count(tile, "tile", 1))
         self.chunk_cells = check_count(chunk_cells, "chunk_cells", 1)
+        self.backend = check_option(backend, BACKENDS, "backend")
         self.poses = np.tile(start, (self.K, 1))
         self.log_weights = np.zeros(self.K)
         self.history_poses = [self.poses.copy()]
@@ -453,7 +477,11 @@ class EvidentialFastSLAM:
         #: per corrected scan: spread (std) of the scan's log-weights, ESS of the accumulated weights
         #: before resampling, and how many distinct particles the resampling kept (K if not resampled)
         self.diagnostics: dict[str, list] = {"log_weight_spread": [], "ess": [], "survivors": []}
-        self.timings = {"cones": 0.0, "weights": 0.0, "update": 0.0, "resample": 0.0, "predict": 0.0}
+        #: seconds spent per part of the step; the numpy backend also splits "correct" into "cones",
+        #: "weights" and "update"
+        self.timings = {"predict": 0.0, "correct": 0.0, "resample": 0.0}
+        if self.backend == "numpy":
+            self.timings.update(cones=0.0, weights=0.0, update=0.0)
 
     # -- the four steps --------------------------------------------------------------------------
     def predict(self, controls) -> None:
@@ -501,8 +529,11 @@ class EvidentialFastSLAM:
         z = as_finite_array(scan, "scan", shape=self.mounts.shape)
         if np.any(z < 0):
             raise ShapeError("sonar readings must be non-negative")
-        log_w = self._weigh_and_update(np.minimum(z, self.sonar.z_max))     # times itself
+        t2 = time.perf_counter()
+        z = np.minimum(z, self.sonar.z_max)
+        log_w = self._weigh_and_update(z) if self.backend == "numpy" else self._weigh_and_update_compiled(z)
         t3 = time.perf_counter()
+        self.timings["correct"] += t3 - t2
         self.log_weights = self.log_weights + log_w
         w = np.exp(self.log_weights - self.log_weights.max())
         self.last_weights = w / w.sum()
@@ -583,6 +614,45 @@ class EvidentialFastSLAM:
             tm["cones"] += t1 - t0
             tm["weights"] += t2 - t1
             tm["update"] += t3 - t2
+        return log_w
+
+    def _weigh_and_update_compiled(self, z) -> np.ndarray:
+        """:meth:`_weigh_and_update` as one compiled loop over the K·B cones (:mod:`ebf.slam.compiled`).
+
+        The same cones (cut ``TAIL_SIGMAS`` σ_z behind the reading), weights and map update; the
+        tiles a map shares are copied inside the loop just before the map writes them. The pool of
+        tiles grows here, between calls, whenever fewer free slots are left than one cone can need.
+        """
+        sonar, store, grid = self.sonar, self.store, self.grid
+        res = float(grid.resolution)
+        cells = np.floor((self.poses[:, :2] - np.asarray(grid.origin, dtype=float)) / res)
+        if np.abs(cells).max() > 2 ** 30:
+            raise ShapeError("a pose lies more than 2^30 cells away from the grid; check the poses' units")
+        table = candidate_table(res, float(sonar.z_max), float(sonar.half_angle))
+        until = np.where(z >= sonar.z_max, sonar.z_max, z + TAIL_SIGMAS * sonar.sigma_z)
+        H, W = grid.shape
+        T = store.tile
+        reach = int(np.ceil((sonar.z_max + res / np.sqrt(2.0)) / res)) + 1
+        per_cone = min(store.n_tiles, (-(-(2 * reach + 1) // T) + 1) ** 2)
+        log_w = np.zeros(self.K)
+        start, status = 0, compiled.OK
+        while True:
+            free = np.flatnonzero(store.ref == 0)
+            if len(free) < per_cone:
+                store.grow(per_cone + self.K * len(self.mounts))
+                free = np.flatnonzero(store.ref == 0)
+            start, used, status = compiled.correct_cones(
+                start, self.poses, self.mounts, z, until, table.dx, table.dy, table.dr, table.dc, table.distance,
+                res, float(grid.origin[0]), float(grid.origin[1]), H, W, T, store.cell_tile, store.cell_offset, store.n_tiles,
+                store._table_ext, store.ref, store.pool.reshape(-1, 4), free, 0, per_cone, float(sonar.sigma_z),
+                float(sonar.eps_r), float(sonar.z_max), float(sonar.pi_c), sonar.cause_prior == "arc",
+                float(sonar.half_angle), float(sonar.border_start), float(sonar.border_discount),
+                compiled.RULE_CODES[self.rule], log_w)
+            store.copied += used
+            if status != compiled.OK or start == self.K * len(self.mounts):
+                break
+        if status != compiled.OK:
+            raise _RULE_FAILURES[status](self.rule)
         return log_w
 
     def step(self, controls, scan, resample: bool = True) -> np.ndarray:
@@ -780,6 +850,29 @@ def map_accuracy(m: ArrayLike, truth: ArrayLike, rule: str = "conjunctive") -> d
     tpr, tnr = float(np.mean(q[t])), float(np.mean(~q[~t]))
     return {"accuracy": float(np.mean(q == t)), "balanced_accuracy": 0.5 * (tpr + tnr),
             "occupied_hit_rate": tpr, "free_hit_rate": tnr, "observed_cells": int(observed.sum())}
+
+
+def _total_conflict(rule: str) -> EBFError:
+    return TotalConflictError(f"the {rule} map update met a cell in total conflict (m(∅) = 1), where the normalized "
+                              "rule is undefined; use the conjunctive rule")
+
+
+def _dogmatic(rule: str) -> EBFError:
+    return DogmaticError("the cautious rule needs non-dogmatic cells (m(Θ) > 0); the map or the inverse model has a "
+                         "cell with m(Θ) = 0 (keep SonarModel.eps_r > 0)")
+
+
+def _overflow(rule: str) -> EBFError:
+    return AccuracyError("the cautious rule: a conjunctive weight w(∅) = q(o) q(¬o) / m(Θ) overflows "
+                         "(m(Θ) below ~1e-308); discount the cells first")
+
+
+def _not_normalized(rule: str) -> EBFError:
+    return MassError("Dubois and Prade's rule (Eq. 2.44) is defined for normalized cells, but the map has m(∅) > 0")
+
+
+_RULE_FAILURES = {compiled.TOTAL_CONFLICT: _total_conflict, compiled.DOGMATIC: _dogmatic,
+                  compiled.OVERFLOW: _overflow, compiled.NOT_NORMALIZED: _not_normalized}
 
 
 def _checked_run(run) -> SlamRun:

@@ -43,7 +43,7 @@ COVERS = {
     "ebf.slam.motion_density", "ebf.slam.wrap_angle",
     # ebf.slam.cones
     "ebf.slam.Cones", "ebf.slam.ConeGeometry", "ebf.slam.eight_sonar_mounts", "ebf.slam.checked_mounts",
-    "ebf.slam.candidate_widths", "ebf.slam.cone_geometry", "ebf.slam.cone_rows", "ebf.slam.sonar_cones",
+    "ebf.slam.candidate_widths", "ebf.slam.candidate_table", "ebf.slam.CandidateTable", "ebf.slam.cone_geometry", "ebf.slam.cone_rows", "ebf.slam.sonar_cones",
     # ebf.plotting.slam
     "ebf.plotting.plot_map_components", "ebf.plotting.plot_rgb_map", "ebf.plotting.plot_occupancy",
     # ebf.plotting.belief
@@ -427,6 +427,9 @@ def test_cones_hold_the_cells_of_their_cones(pose_list, n_mounts, offset, max_ra
     np.testing.assert_array_equal(valid.reshape(cones.valid.shape), cones.valid)
     widths = slam.candidate_widths(GRID.resolution, SONAR.z_max, SONAR.half_angle)
     assert np.all(np.diff(widths) >= 0) and widths[0] >= 1
+    table = slam.candidate_table(GRID.resolution, SONAR.z_max, SONAR.half_angle)
+    assert isinstance(table, slam.CandidateTable) and table.dx.shape == table.distance.shape
+    assert np.all(np.diff(table.distance, axis=1) >= -1e-6)        # each row in distance order
 
 
 @fuzz
@@ -458,6 +461,7 @@ def test_cones_refuse_bad_input(bad_poses, bad_mounts, bad_range):
         assert not call_rejecting(slam.cone_rows, g, 3)[0]
     for res, z, h in ((0.0, 1.0, 0.3), (0.1, np.nan, 0.3), (0.1, 1.0, 4.0), (1e-6, 5.0, 0.3), ("a", 1.0, 0.3)):
         assert not call_rejecting(slam.candidate_widths, res, z, h)[0]
+        assert not call_rejecting(slam.candidate_table, res, z, h)[0]
 
 
 # -- plots of maps ---------------------------------------------------------------------------------------
