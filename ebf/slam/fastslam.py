@@ -74,7 +74,7 @@ BACKENDS = ("compiled", "numpy")
 
 __all__ = ["SlamRun", "EvidentialFastSLAM", "TiledMaps", "SlamResult", "run_slam", "slam_repetition",
            "position_errors", "map_accuracy", "covered_cells", "map_from_known_poses", "scan_plausibility",
-           "LocalizationProfile", "localization_profile", "lineage_counts"]
+           "LocalizationProfile", "ProfileVertex", "ProfileGain", "localization_profile", "lineage_counts"]
 
 
 _CELL = np.dtype((np.void, 32))   # one cell, four float64 masses, as a single item
@@ -1132,9 +1132,121 @@ class LocalizationProfile(NamedTuple):
         return self.x.mean(axis=0), self.y.mean(axis=0), self.heading.mean(axis=0)
 
     def peaks(self) -> tuple[float, float, float]:
-        """Where the averaged profiles peak: (x offset in m, y offset in m, heading offset in rad)."""
+        """Where the averaged profiles peak: (x offset in m, y offset in m, heading offset in rad).
+
+        The grid point of the largest mean; on a flat top (a heading profile often is within ±1–2°)
+        it jumps between neighbours from one set of scans to the next — :meth:`vertices` is the
+        stable estimate.
+        """
         mx, my, mh = self.mean()
         return float(self.offsets[np.argmax(mx)]), float(self.offsets[np.argmax(my)]), float(self.angles[np.argmax(mh)])
+
+    def _axes(self):
+        return ((self.x, self.offsets), (self.y, self.offsets), (self.heading, self.angles))
+
+    def vertices(self) -> tuple["ProfileVertex", "ProfileVertex", "ProfileVertex"]:
+        """The vertex of a least-squares parabola through each averaged profile, with its jackknife standard error.
+
+        One vertex per axis (x and y in metres, heading in radians; clipped to the offset range).
+        The standard error is the
+        delete-one-scan jackknife over the probed scans (it needs at least two). A profile whose
+        parabola does not open downwards has no peak: ``concave`` is False and the vertex is the
+        parabola's largest value on the offset range (an end point).
+
+        Returns
+        -------
+        tuple of three ProfileVertex
+            For x, y and heading.
+
+        Raises
+        ------
+        EBFError
+            Fewer than two scans, or fewer than three offsets on an axis.
+        """
+        n = len(self.scans)
+        if n < 2:
+            raise EBFError("the jackknife needs at least two probed scans")
+        out = []
+        for rows, at in self._axes():
+            if len(at) < 3:
+                raise EBFError("a parabola needs at least three offsets per axis")
+            full, concave = _parabola_vertex(at, rows.mean(axis=0))
+            loo = np.array([_parabola_vertex(at, (rows.sum(axis=0) - r) / (n - 1))[0] for r in rows])
+            se = float(np.sqrt((n - 1) / n * np.sum((loo - loo.mean()) ** 2)))
+            out.append(ProfileVertex(full, se, concave))
+        return tuple(out)
+
+    def gains(self) -> tuple["ProfileGain", "ProfileGain", "ProfileGain"]:
+        """Per axis: the offset with the largest mean log-weight, how much it beats the truth, and the paired SE.
+
+        The gain is the mean over the scans of log pl(z) at that offset minus at zero offset; its
+        standard error is that of the paired differences. A model that agrees with the simulator
+        has no offset that beats the truth by several standard errors (the offset is chosen as the
+        best of many, so a gain of about two standard errors is expected by chance alone).
+
+        Returns
+        -------
+        tuple of three ProfileGain
+            For x, y and heading.
+
+        Raises
+        ------
+        EBFError
+            Fewer than two scans.
+        """
+        n = len(self.scans)
+        if n < 2:
+            raise EBFError("a standard error needs at least two probed scans")
+        out = []
+        for rows, at in self._axes():
+            best = int(np.argmax(rows.mean(axis=0)))
+            d = rows[:, best]                     # the rows are already relative to zero offset
+            out.append(ProfileGain(float(at[best]), float(d.mean()), float(d.std(ddof=1) / np.sqrt(n))))
+        return tuple(out)
+
+
+class ProfileVertex(NamedTuple):
+    """The fitted peak of one averaged localization profile (:meth:`LocalizationProfile.vertices`).
+
+    Attributes
+    ----------
+    vertex : float
+        Offset of the parabola's vertex (m or rad), or of its largest value on the range if not ``concave``.
+    se : float
+        Its delete-one-scan jackknife standard error.
+    concave : bool
+        Whether the fitted parabola opens downwards.
+    """
+
+    vertex: float
+    se: float
+    concave: bool
+
+
+class ProfileGain(NamedTuple):
+    """How much the best offset of one profile beats the true pose (:meth:`LocalizationProfile.gains`).
+
+    Attributes
+    ----------
+    offset : float
+        The offset (m or rad) with the largest mean log-weight.
+    gain : float
+        Mean over the scans of its log-weight minus the true pose's (≥ 0).
+    se : float
+        Standard error of that paired mean.
+    """
+
+    offset: float
+    gain: float
+    se: float
+
+
+def _parabola_vertex(at: np.ndarray, values: np.ndarray) -> tuple[float, bool]:
+    a, b, _ = np.polyfit(at, values, 2)
+    if a < 0:
+        return float(np.clip(-b / (2 * a), at.min(), at.max())), True
+    ends = np.array([at.min(), at.max()])
+    return float(ends[np.argmax(np.polyval((a, b, 0.0), ends))]), False
 
 
 def localization_profile(run: SlamRun, i_map: int, probe: Iterable[int], offsets: ArrayLike | None = None,

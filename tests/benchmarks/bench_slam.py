@@ -1,5 +1,8 @@
 """Chapter 4 benchmarks (issues 5 and 10): one evidential FastSLAM step, a whole experiment-2 run, the chapter.
 
+Every filter here is the chapter's: the arc cause prior, resampling when ESS < K/2, and the
+compiled correction step; a step's baseline is the numpy backend on the same steps.
+
 ``run(quick)`` returns rows for tests/benchmarks/run.py. Targets: one step (prediction, weights, map
 update, resampling) with K = 100 particles, the thesis' 267 × 200 map of 15 cm cells and 8 sonars
 in ≤ 20 ms (issue 10); a full experiment-2 run (world 2, about 2500 scans, 100 particles) in ≤ 10
@@ -42,7 +45,8 @@ rule = sys.argv[1]
 sim = SW.simulate(2, seed=0)
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 slam = {}
-res = ebf.slam.run_slam(sim, 100, rule, np.random.default_rng(1), keep=slam)
+res = ebf.slam.run_slam(sim, 100, rule, np.random.default_rng(1), keep=slam,
+                        sonar=ebf.slam.SonarModel(cause_prior="arc"), ess_threshold=0.5)
 store = slam["filter"].store
 print(json.dumps({"pool_mib": store.pool.nbytes / 2**20, "in_use_mib": store.nbytes_in_use / 2**20,"seconds": res.seconds, "scans": len(sim.scans), "mean_error": float(res.errors.mean()),
                   "final_error": float(res.errors[-1]), "tiles_copied": int(res.copies),
@@ -82,18 +86,26 @@ def run(quick: bool = False) -> list[dict]:
     rules = ["conjunctive", "cautious", "bayesian"] if quick else RULES
     n_warm, n_steps = 5, (30 if quick else 60)
     step_ms = {}
-    for rule in rules:
-        s = ebf.slam.EvidentialFastSLAM(sim.grid, K, rule, np.random.default_rng(0), start=sim.poses[0], mounts=sim.mounts)
-        for i in range(n_warm):
+    sonar = ebf.slam.SonarModel(cause_prior="arc")    # the chapter's filter: arc prior, ESS < K/2 resampling
+
+    def time_steps(rule, backend):
+        s = ebf.slam.EvidentialFastSLAM(sim.grid, K, rule, np.random.default_rng(0), start=sim.poses[0],
+                                        mounts=sim.mounts, sonar=sonar, ess_threshold=0.5, backend=backend)
+        for i in range(n_warm):                   # the first steps also compile (numba) or load the cache
             s.step(sim.controls_before(i), sim.scans[i])
-        load0 = _load()
         times = []
         for i in range(n_warm, n_warm + n_steps):
             t0 = time.perf_counter()
             s.step(sim.controls_before(i), sim.scans[i])
             times.append(time.perf_counter() - t0)
+        return s, 1000 * np.array(times)
+
+    for rule in rules:
+        load0 = _load()
+        base, t_numpy = time_steps(rule, "numpy")
+        s, times = time_steps(rule, "compiled")
         load1 = _load()
-        best, med = 1000 * float(np.min(times)), 1000 * float(np.median(times))
+        best, med = float(np.min(times)), float(np.median(times))
         step_ms[rule] = med
         # memory of the step itself in a separate pass (tracemalloc slows numpy's allocations)
         tracemalloc.start()
@@ -102,10 +114,13 @@ def run(quick: bool = False) -> list[dict]:
         tracemalloc.stop()
         rows.append(_row("SLAM step (predict, weights, update, resample)", f"K={K}, 267x200, 8 sonars, {rule}",
                          best, "<= 20 ms", best <= 20,
-                         f"best of {n_steps} steps (scans {n_warm}-{n_warm + n_steps - 1}) after {n_warm} warm-up "
-                         f"steps; median {med:.1f} ms; load average {load0:.1f}-{load1:.1f} on 2 cores; "
-                         f"temporaries of one step {peak / 2**20:.0f} MiB (tracemalloc peak); "
-                         f"maps' tile pool {s.store.pool.nbytes / 2**20:.0f} MiB"))
+                         f"compiled backend (ebf.slam.compiled); best of {n_steps} steps (scans {n_warm}-"
+                         f"{n_warm + n_steps - 1}) after {n_warm} warm-up steps; median {med:.1f} ms; baseline: the "
+                         f"numpy backend on the same steps, best {t_numpy.min():.1f} ms, median "
+                         f"{np.median(t_numpy):.1f} ms; load average {load0:.1f}-{load1:.1f} on 2 cores; "
+                         f"temporaries of one step {peak / 2**20:.1f} MiB (tracemalloc peak); "
+                         f"maps' tile pool {s.store.pool.nbytes / 2**20:.0f} MiB",
+                         baseline=float(t_numpy.min()), ratio=float(t_numpy.min() / best)))
     full_rules = ["conjunctive"] if quick else RULES
     sha = {}
     for rule in full_rules:

@@ -27,7 +27,7 @@ COVERS = {
     "ebf.slam.SlamRun", "ebf.slam.EvidentialFastSLAM", "ebf.slam.TiledMaps", "ebf.slam.SlamResult", "ebf.slam.run_slam",
     "ebf.slam.slam_repetition", "ebf.slam.position_errors", "ebf.slam.map_accuracy", "ebf.slam.covered_cells",
     "ebf.slam.map_from_known_poses", "ebf.slam.scan_plausibility", "ebf.slam.LocalizationProfile",
-    "ebf.slam.localization_profile", "ebf.slam.lineage_counts",
+    "ebf.slam.localization_profile", "ebf.slam.lineage_counts", "ebf.slam.ProfileVertex", "ebf.slam.ProfileGain",
     "data_generators.sonar_world.World", "data_generators.sonar_world.OdometryError",
     "data_generators.sonar_world.world1", "data_generators.sonar_world.world2", "data_generators.sonar_world.make_world",
     "data_generators.sonar_world.rasterize", "data_generators.sonar_world.follow_waypoints",
@@ -340,3 +340,25 @@ def test_simulator_files_and_cli(tmp_path):
     assert SW.rasterize(SW.world1(0.5)).shape == run.grid.shape
     with pytest.raises(SystemExit):
         SW.main(["--world", "3", "--out", str(out)])
+
+
+@fuzz
+@given(st.integers(1, 6), st.integers(0, 3), st.floats(-1e6, 1e6), st.integers(0, 2 ** 32 - 1))
+def test_profile_vertices_and_gains_never_nan(n_scans, extra, scale, seed):
+    """Any profile (flat, convex, huge, one or many scans): vertices inside the range, SE >= 0, gains >= 0."""
+    rng = np.random.default_rng(seed)
+    offsets = np.linspace(-0.3, 0.3, 3 + 2 * extra)
+    angles = np.linspace(-0.1, 0.1, 3 + 2 * extra)
+    rows = lambda: scale * rng.normal(size=(n_scans, len(offsets))) * (rng.random() < 0.8)  # noqa: E731 (some all-zero)
+    x, y, h = rows(), rows(), rows()
+    for r in (x, y, h):
+        r -= r[:, [len(offsets) // 2]]
+    p = ebf.slam.LocalizationProfile(offsets, angles, x, y, h, np.arange(n_scans))
+    if n_scans < 2:
+        assert not call_rejecting(p.vertices)[0] and not call_rejecting(p.gains)[0]
+        return
+    for v, at in zip(p.vertices(), (offsets, offsets, angles)):
+        assert isinstance(v, ebf.slam.ProfileVertex) and at.min() <= v.vertex <= at.max()
+        assert np.isfinite(v.se) and v.se >= 0
+    for g in p.gains():
+        assert isinstance(g, ebf.slam.ProfileGain) and g.gain >= 0 and np.isfinite(g.se) and g.se >= 0

@@ -392,22 +392,67 @@ def world2_run():
 
 def test_localization_profile_peaks_at_the_true_pose(world2_run):
     """The check that model and simulator agree (issue 10): against a map built from the true poses, the
-    scans' log-weights averaged over 20 scans peak within one cell (15 cm) and one degree of the truth —
-    with the arc cause prior. The thesis' prior, whose walls grow toward the robot, misses by more."""
+    parabola fitted to the scans' log-weights averaged over 20 scans peaks within one cell (15 cm) of
+    the true position, beyond three jackknife standard errors, and its heading vertex is within one
+    degree up to three standard errors — with the arc cause prior. With the thesis' prior, whose
+    walls grow toward the robot, the profiles are flat or peak elsewhere."""
     offsets = np.round(np.arange(-0.3, 0.301, 0.05), 10)
     angles = np.deg2rad(np.arange(-6, 6.01, 0.5))
     probe = range(400, 440, 2)
     arc = ebf.slam.localization_profile(world2_run, 400, probe, offsets, angles, sonar=ebf.slam.SonarModel(cause_prior="arc"))
+    vx, vy, vh = arc.vertices()
+    assert vx.concave and vy.concave and vh.concave
+    assert abs(vx.vertex) + 3 * vx.se <= 0.15 and abs(vy.vertex) + 3 * vy.se <= 0.15
+    assert abs(vh.vertex) - 3 * vh.se <= np.deg2rad(1.0)
     px, py, ph = arc.peaks()
-    assert abs(px) <= 0.15 + 1e-9 and abs(py) <= 0.15 + 1e-9 and abs(ph) <= np.deg2rad(1.0) + 1e-9
+    assert abs(px) <= 0.15 + 1e-9 and abs(py) <= 0.15 + 1e-9
     assert arc.x.shape == (20, len(offsets)) and arc.heading.shape == (20, len(angles))
     assert np.all(arc.x[:, offsets == 0] == 0)
     # the mean profile drops by more than half a nat 30 cm away on either side: the scans do separate poses
     mx, my, _ = arc.mean()
     assert mx[[0, -1]].max() < -0.5 and my[[0, -1]].max() < -0.5
     thesis = ebf.slam.localization_profile(world2_run, 400, probe, offsets, angles)
-    tx, ty, th = thesis.peaks()
-    assert max(abs(tx), abs(ty)) > 0.15 + 1e-9 or abs(th) > np.deg2rad(1.0) + 1e-9
+    tx, ty, th = thesis.vertices()
+    # no peak at the truth: on some axis the profile has no peak, or peaks more than a cell away (beyond 3 SE)
+    assert any(not v.concave or abs(v.vertex) - 3 * v.se > 0.15 for v in (tx, ty))
+    tmx, tmy, _ = thesis.mean()
+    assert max(tmx[[0, -1]].max(), tmy[[0, -1]].max()) > -0.5       # flat: 30 cm away is about as likely
+
+
+def test_profile_vertices_and_gains_on_known_profiles():
+    offsets = np.round(np.arange(-0.3, 0.301, 0.05), 10)
+    angles = np.deg2rad(np.arange(-6, 6.01, 1.0))
+    rng = np.random.default_rng(4)
+    n = 30
+
+    def rows(at, top, noise):
+        base = -20 * (at - top) ** 2 + 20 * (0 - top) ** 2        # 0 at offset 0, as the profiles are
+        r = base + noise * rng.normal(size=(n, len(at)))
+        return r - r[:, [int(np.flatnonzero(at == 0)[0])]]
+
+    exact = ebf.slam.LocalizationProfile(offsets, angles, rows(offsets, 0.07, 0), rows(offsets, -0.4, 0),
+                                         rows(angles, 0.02, 0), np.arange(n))
+    vx, vy, vh = exact.vertices()
+    assert vx.vertex == pytest.approx(0.07) and vx.se == pytest.approx(0, abs=1e-12) and vx.concave
+    assert vy.vertex == pytest.approx(offsets.min()) and vy.concave          # vertex outside the range: clipped
+    assert vh.vertex == pytest.approx(0.02)
+    gx, _, _ = exact.gains()
+    assert gx.offset == pytest.approx(0.05) and gx.gain == pytest.approx(-20 * 0.02 ** 2 + 20 * 0.07 ** 2)
+    assert gx.se == pytest.approx(0, abs=1e-12)
+    # the jackknife SE is the spread of the vertex over independent sets of scans (within 30 %)
+    vertex, se = [], []
+    for _ in range(200):
+        p = ebf.slam.LocalizationProfile(offsets, angles, rows(offsets, 0.07, 0.3), rows(offsets, 0.0, 0.3),
+                                         rows(angles, 0.0, 0.3), np.arange(n))
+        v = p.vertices()[0]
+        vertex.append(v.vertex)
+        se.append(v.se)
+    assert np.mean(se) == pytest.approx(np.std(vertex), rel=0.3)
+    convex = ebf.slam.LocalizationProfile(offsets, angles, -rows(offsets, 0.1, 0), rows(offsets, 0, 0),
+                                          rows(angles, 0, 0), np.arange(n))
+    assert not convex.vertices()[0].concave and convex.vertices()[0].vertex in (offsets.min(), offsets.max())
+    with pytest.raises(ebf.EBFError, match="two"):
+        ebf.slam.LocalizationProfile(offsets, angles, exact.x[:1], exact.y[:1], exact.heading[:1], np.arange(1)).vertices()
 
 
 def test_localization_profile_rejects_bad_arguments(small_run):
