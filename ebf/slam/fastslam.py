@@ -38,7 +38,11 @@ e^{−50} and a cell changes neither the weight nor its own masses beyond double
 the K·B cones are processed in groups of similar length, so padding and temporaries stay small;
 the weight (closed form of Eq. 4.47–4.49) and the inverse model share the cause plausibilities;
 the combination rules run on the four mass channels directly (:func:`ebf.slam.combine_channels`).
-Everything stays float64, so that conjunctive and Dempster runs with one seed give identical
+That is the ``backend="numpy"`` form, the reference. The default, ``backend="compiled"``
+(:mod:`ebf.slam.compiled`), runs the same cones, formulas and copy-on-write as one numba loop over
+the K·B cones, cell by cell, without the padded temporaries: 15 ms instead of 44 ms per step in
+the setting above; ``tests/slam/test_compiled.py`` checks that both give the same weights and maps
+up to rounding and the same trajectories. Everything stays float64, so that conjunctive and Dempster runs with one seed give identical
 particle trajectories (their weights agree to rounding, ~10⁻¹⁶, and a resampling draw flips only
 if a uniform number falls within that distance of a cumulative weight).
 """
@@ -57,7 +61,7 @@ import numpy as np
 from ..errors import AccuracyError, DogmaticError, EBFError, MassError, ShapeError, TotalConflictError
 from .gridmap import (EMPTY, FREE, OCC, RULES, THETA, GridSpec, check_cells, normalize_channels, bayesian_prior_map, combine_channels,
                       pignistic_occupancy, vacuous_map)
-from .motion import MotionModel, sample_motion
+from .motion import MotionModel, sample_motion_sequence
 from ..samples import RESAMPLING_METHODS, effective_sample_size
 from ..samples import resample as resample_weights
 from .cones import candidate_table, candidate_widths, checked_mounts, cone_geometry, cone_rows, eight_sonar_mounts, sonar_cones
@@ -500,10 +504,10 @@ class EvidentialFastSLAM:
         """
         controls = as_finite_array(controls, "controls", shape=(None, 2))
         t0 = time.perf_counter()
-        for u in controls:
-            self.poses = sample_motion(self.poses, u, self.dt, self.motion, self.rng)
-        if not np.isfinite(self.poses).all():
-            raise ShapeError("the controls drove the poses out of the floating-point range; check their units")
+        try:
+            self.poses = sample_motion_sequence(self.poses, controls, self.dt, self.motion, self.rng)
+        except ShapeError:
+            raise ShapeError("the controls drove the poses out of the floating-point range; check their units") from None
         self.timings["predict"] += time.perf_counter() - t0
 
     def correct(self, scan, resample: bool = True) -> np.ndarray:

@@ -22,7 +22,8 @@ from numpy.typing import ArrayLike
 from ..errors import EBFError, ShapeError
 from ..validation import as_finite_array, check_count, check_real, check_rng
 
-__all__ = ["MotionModel", "motion_g", "sample_motion", "sample_paths", "motion_density", "wrap_angle"]
+__all__ = ["MotionModel", "motion_g", "sample_motion", "sample_motion_sequence", "sample_paths", "motion_density",
+           "wrap_angle"]
 
 
 def wrap_angle(a: ArrayLike) -> np.ndarray:
@@ -196,6 +197,57 @@ def sample_motion(poses: ArrayLike, control: ArrayLike, dt: float, model: Motion
     mean = motion_g(poses, control, dt)
     scale = np.sqrt(np.array([model.sigma_x ** 2, model.sigma_y ** 2, model.sigma_phi ** 2]) * float(dt))
     return mean + rng.standard_normal(mean.shape) * scale
+
+
+def sample_motion_sequence(poses: ArrayLike, controls: ArrayLike, dt: float, model: MotionModel,
+                           rng: np.random.Generator) -> np.ndarray:
+    """T successive draws of :func:`sample_motion`, one per control, checked once (Eq. 4.25–4.28).
+
+    The prediction of a particle filter between two scans (Eq. 4.12): the same random numbers
+    (one block of shape ``(T,) + poses.shape`` is the T blocks of T calls, in order) and the same
+    arithmetic as a loop of :func:`sample_motion`, so the result is bit for bit that loop's; only
+    the argument checks run once instead of T times.
+
+    Parameters
+    ----------
+    poses : array_like (K, 3)
+        The particles' poses x_{t−1}, finite.
+    controls : array_like (T, 2)
+        One control (v, ω) per period Δt; T may be 0 (the poses are returned unchanged, as a copy).
+    dt : float
+        Δt in seconds, finite and ≥ 0.
+    model : MotionModel
+        The noise of Eq. (4.27).
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    numpy.ndarray
+        The poses after the T controls, shape of ``poses``.
+
+    Raises
+    ------
+    ShapeError
+        Non-finite poses or controls, or controls that are not a (T, 2) array; poses driven beyond
+        floating-point range.
+    EBFError
+        A bad ``dt`` or ``model``.
+    RandomStateError
+        ``rng`` is not a Generator.
+    """
+    check_rng(rng)
+    model = _check_model(model)
+    pose, dt = _poses(poses, "poses"), _check_dt(dt)
+    u = as_finite_array(controls, "controls")
+    if u.ndim != 2 or u.shape[1] != 2:
+        raise ShapeError(f"controls must have shape (T, 2), one (v, ω) per period; got shape {u.shape}")
+    scale = np.sqrt(np.array([model.sigma_x ** 2, model.sigma_y ** 2, model.sigma_phi ** 2]) * float(dt))
+    eps = rng.standard_normal((len(u),) + pose.shape) if len(u) else ()
+    pose = np.array(pose, dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):      # beyond the float range: refused just below
+        for control, e in zip(u, eps):
+            pose = _g(pose, control, dt) + e * scale
+    return _finite(pose, "the predicted poses")
 
 
 def sample_paths(start: ArrayLike, controls: ArrayLike, dt: float, model: MotionModel, K: int,

@@ -39,7 +39,7 @@ COVERS = {
     "ebf.slam.normalize_channels", "ebf.slam.pignistic_occupancy", "ebf.slam.pignistic_cells",
     "ebf.slam.plausibility_cells", "ebf.slam.map_to_rgb",
     # ebf.slam.motion
-    "ebf.slam.MotionModel", "ebf.slam.motion_g", "ebf.slam.sample_motion", "ebf.slam.sample_paths",
+    "ebf.slam.MotionModel", "ebf.slam.motion_g", "ebf.slam.sample_motion", "ebf.slam.sample_motion_sequence", "ebf.slam.sample_paths",
     "ebf.slam.motion_density", "ebf.slam.wrap_angle",
     # ebf.slam.cones
     "ebf.slam.Cones", "ebf.slam.ConeGeometry", "ebf.slam.eight_sonar_mounts", "ebf.slam.checked_mounts",
@@ -344,6 +344,11 @@ def test_motion_identities(x, u, dt, model, seed):
         assert np.all(np.isfinite(d)) and np.all(d >= 0) and np.all(d <= peak * (1 + 1e-12))
     paths = slam.sample_paths(x[0], np.tile(u, (3, 1)), dt, model, 2, np.random.default_rng(seed))
     assert paths.shape == (4, 2, 3) and np.array_equal(paths[0], np.tile(x[0], (2, 1)))
+    seq = slam.sample_motion_sequence(np.tile(x[0], (2, 1)), np.tile(u, (3, 1)), dt, model, np.random.default_rng(seed))
+    loop, r = np.tile(x[0], (2, 1)), np.random.default_rng(seed)
+    for _ in range(3):
+        loop = slam.sample_motion(loop, u, dt, model, r)
+    assert np.array_equal(seq, loop)
 
 
 BAD_POSES = [np.array([[np.nan, 0, 0]]), np.array([[0, np.inf, 0]]), np.zeros((2, 2)), np.zeros(0), "pose",
@@ -381,6 +386,12 @@ def test_motion_refuses_bad_input(bad_x, bad_u, bad_dt, x, u):
         path_cases.append((x[0], bad_u))
     for start, us in path_cases:
         assert not call_rejecting(slam.sample_paths, start, us, 0.1, model, 2, rng)[0]
+        assert not call_rejecting(slam.sample_motion_sequence, np.atleast_2d(start) if isinstance(start, np.ndarray) else start,
+                                  us, 0.1, model, rng)[0]
+    assert not call_rejecting(slam.sample_motion_sequence, x, np.zeros((2, 2)), bad_dt, model, rng)[0]
+    assert not call_rejecting(slam.sample_motion_sequence, x, np.zeros((2, 2)), 0.1, None, rng)[0]
+    assert isinstance(call_rejecting(slam.sample_motion_sequence, x, np.zeros((2, 2)), 0.1, model, "rng")[1],
+                      ebf.RandomStateError)
     assert not call_rejecting(slam.sample_paths, x[0], np.zeros((2, 2)), bad_dt, model, 2, rng)[0]
     for a in (np.nan, [0.0, np.inf], "a", None, [True]):
         assert not call_rejecting(slam.wrap_angle, a)[0]

@@ -84,6 +84,28 @@ def test_sample_paths_equal_repeated_sample_motion():
         np.testing.assert_allclose(paths[t], P, rtol=0, atol=1e-9)
 
 
+def test_sample_motion_sequence_is_the_loop_bit_for_bit():
+    """The prediction between two scans: exactly T calls of sample_motion (same numbers, same arithmetic)."""
+    r = np.random.default_rng(5)
+    controls = np.column_stack((r.uniform(0, 0.8, 30), r.normal(0, 0.6, 30)))
+    poses = r.normal(size=(9, 3))
+    model = MotionModel()
+    got = ebf.slam.sample_motion_sequence(poses, controls, 0.015, model, np.random.default_rng(8))
+    rng = np.random.default_rng(8)
+    want = poses
+    for u in controls:
+        want = sample_motion(want, u, 0.015, model, rng)
+    assert np.array_equal(got, want)
+    assert np.array_equal(rng.standard_normal(3), np.random.default_rng(8).standard_normal(30 * 9 * 3 + 3)[-3:])
+    # no controls: the poses, unchanged (a copy), and no random number drawn
+    rng = np.random.default_rng(8)
+    same = ebf.slam.sample_motion_sequence(poses, np.zeros((0, 2)), 0.015, model, rng)
+    assert np.array_equal(same, poses) and same is not poses
+    assert np.array_equal(rng.standard_normal(2), np.random.default_rng(8).standard_normal(2))
+    with pytest.raises(ebf.ShapeError, match="floating-point"):
+        ebf.slam.sample_motion_sequence(np.array([[1e308, 0, 0]]), [[1e308, 0.0]], 1.0, model, np.random.default_rng(0))
+
+
 def test_sample_paths_spread_grows_with_time():
     """Standing still (v = ω = 0), each coordinate is a random walk: variance σ² T Δt (Eq. 4.27).
     Sample variances of 4000 paths lie within 5 standard errors (sd of s² = σ² √(2/(n−1)))."""
