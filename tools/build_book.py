@@ -38,6 +38,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -46,6 +47,7 @@ from typing import Any
 import jupytext
 import nbformat
 from nbclient import NotebookClient
+from traitlets.config import Config
 from nbclient.exceptions import CellExecutionError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -154,7 +156,16 @@ class ProgressClient(NotebookClient):
 def execute_chapter(path: Path, out_dir: Path, cell_timeout: int) -> tuple[nbformat.NotebookNode, str | None, float]:
     """Execute one chapter; write ``out_dir/<stem>.ipynb``; return (notebook, error or None, seconds)."""
     nb = jupytext.read(path)
-    client = ProgressClient(nb, path.stem, timeout=cell_timeout, kernel_name="python3",
+    # The kernel talks over Unix sockets in a private folder, not TCP ports on localhost: a TCP
+    # kernel picks free ports by binding and releasing them, and a kernel started at the same time
+    # elsewhere (nbval's, in CI) can take one in between — twice a build then waited forever on a
+    # reply that went to the other kernel.
+    # (Set through the config, so that the client still owns, and shuts down, its kernel.)
+    sockets = Path(tempfile.mkdtemp(prefix="ebf-kernel-"))
+    config = Config()
+    config.KernelManager.transport = "ipc"
+    config.KernelManager.ip = str(sockets / "kernel")
+    client = ProgressClient(nb, path.stem, config=config, timeout=cell_timeout, kernel_name="python3",
                             resources={"metadata": {"path": str(BOOK)}})
     start = time.perf_counter()
     error = None
@@ -164,6 +175,8 @@ def execute_chapter(path: Path, out_dir: Path, cell_timeout: int) -> tuple[nbfor
         error = str(exc)
     except Exception as exc:  # kernel died, timeout, ...
         error = f"{type(exc).__name__}: {exc}"
+    finally:
+        shutil.rmtree(sockets, ignore_errors=True)
     seconds = time.perf_counter() - start
     nb.metadata["ebf_build"] = {
         "source_sha256": source_hash(path),
