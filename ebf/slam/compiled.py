@@ -260,8 +260,9 @@ def correct_cones(start, poses, mounts, z, until, t_dx, t_dy, t_dr, t_dc, t_v, r
                 rest = 1.0 - suffix[i]
             bel_c = incl[i] * rest * eta                    # (4.58)
             eta_e = (1 - eps_r) / ((1 - pl_c) * (-pi) + 1)  # (4.65)
-            x_b = (abs(np.float64(brg[i])) / half_angle - border_start) / (1 - border_start)
-            eta_e *= 1 - border_rate * min(max(x_b, 0.0), 1.0)                 # Fig. 4.7
+            if brg[i] != 0:                                 # Fig. 4.7 (a bearing of 0: no discount, factor 1)
+                x_b = (abs(np.float64(brg[i])) / half_angle - border_start) / (1 - border_start)
+                eta_e *= 1 - border_rate * min(max(x_b, 0.0), 1.0)
             occ = (pl_c * pi + m_c * (1 - pi)) * eta_e      # (4.63), (4.54)
             fr = bel_c * eta_e * (1 - pi)                   # (4.64), (4.55)–(4.56)
             th = min(max(1 - occ - fr, 0.0), 1.0)

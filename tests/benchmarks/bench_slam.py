@@ -153,27 +153,32 @@ def run(quick: bool = False) -> list[dict]:
             limit = 1200 if full else 60
             rows.append(_row("Chapter 4 notebook", "EBF_FULL=1" if full else "quick run", 1000 * secs,
                              f"<= {limit // 60} min", secs <= limit,
-                             f"jupytext -> nbconvert --execute, wall time; load average {_load():.1f} at the end"))
+                             f"jupytext -> nbconvert --execute, wall time (executed notebook kept in _build/benchmarks/); "
+                             f"load average {_load():.1f} at the end"))
     return rows
 
 
 def _chapter_seconds(full: bool) -> float:
-    """Wall time of executing book/04_evidential_slam.md as a notebook (quick or EBF_FULL=1)."""
-    import tempfile
+    """Wall time of executing book/04_evidential_slam.md as a notebook (quick or EBF_FULL=1).
+
+    The executed notebook is kept, for reading its outputs, in
+    ``_build/benchmarks/04_evidential_slam.quick.ipynb`` or ``.full.ipynb``.
+    """
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     env["EBF_FULL"] = "1" if full else "0"
     bindir = Path(sys.executable).parent
-    with tempfile.TemporaryDirectory() as tmp:
-        nb = Path(tmp) / "ch4.ipynb"
-        subprocess.run([str(bindir / "jupytext"), "--to", "ipynb", "-o", str(nb), str(ROOT / "book" / "04_evidential_slam.md")],
-                       check=True, capture_output=True)
-        t0 = time.perf_counter()
-        out = subprocess.run([str(bindir / "jupyter-nbconvert"), "--to", "notebook", "--execute", "--inplace",
-                              "--ExecutePreprocessor.timeout=-1", str(nb)], cwd=ROOT / "book", env=env,
-                             capture_output=True, text=True)
-        if out.returncode != 0:
-            raise RuntimeError(f"chapter 4 failed (EBF_FULL={env['EBF_FULL']}):\n{out.stderr[-3000:]}")
-        return time.perf_counter() - t0
+    out_dir = ROOT / "_build" / "benchmarks"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    nb = out_dir / f"04_evidential_slam.{'full' if full else 'quick'}.ipynb"
+    subprocess.run([str(bindir / "jupytext"), "--to", "ipynb", "-o", str(nb), str(ROOT / "book" / "04_evidential_slam.md")],
+                   check=True, capture_output=True)
+    t0 = time.perf_counter()
+    out = subprocess.run([str(bindir / "jupyter-nbconvert"), "--to", "notebook", "--execute", "--inplace",
+                          "--ExecutePreprocessor.timeout=-1", str(nb)], cwd=ROOT / "book", env=env,
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"chapter 4 failed (EBF_FULL={env['EBF_FULL']}):\n{out.stderr[-3000:]}")
+    return time.perf_counter() - t0
 
 
 if __name__ == "__main__":
