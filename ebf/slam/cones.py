@@ -263,8 +263,7 @@ def candidate_widths(resolution: float, z_max: float, half_angle: float) -> np.n
 
 @lru_cache(maxsize=8)
 def _candidate_widths(resolution: float, z_max: float, half_angle: float) -> np.ndarray:
-    t_dx, t_dy = _cone_candidates(resolution, z_max, half_angle)[:2]
-    v = np.hypot(t_dx.astype(float), t_dy.astype(float))                 # rows are sorted by v
+    v = _candidate_table(resolution, z_max, half_angle).distance          # rows are sorted by v
     rho = resolution / np.sqrt(2.0) * (1 + 1e-6) + 1e-9
     r = np.arange(0.0, z_max + 0.02, 0.01)
     need = np.array([(v <= x + rho + 1e-6).sum(axis=1).max() for x in r])
