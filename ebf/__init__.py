@@ -23,6 +23,7 @@ all later chapters share:
 :mod:`ebf.discounting`          Shafer's discounting
 :mod:`ebf.distance`             the Euclidean distance between mass functions
 :mod:`ebf.samples`              weighted focal-set samples, shared by Chapters 3–5 (Sect. 3.4, 5.3)
+:mod:`ebf.sample_kernels`       the compatible-sample draw's row loops, compiled (numba; no public names)
 :mod:`ebf.repetitions`          independent runs through a ``concurrent.futures`` executor, paired differences
 :mod:`ebf.validation`           the argument checks every public function uses
 :mod:`ebf.errors`               the error classes, all subclasses of :class:`EBFError`

@@ -687,6 +687,52 @@ def draw_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng
 
 def _draw_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator, *,
                      dense: bool = True) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """The draw of :func:`draw_compatible`, its row loops compiled (:mod:`ebf.sample_kernels`).
+
+    The same uniform numbers, in the same order, and the same comparisons as
+    :func:`_draw_compatible_numpy` (the vectorised reference), so the draws are identical.
+    """
+    from . import sample_kernels as kernels
+
+    K, N = table.row_pair.size, unique.shape[1]
+    u = rng.random(K)
+    c = np.zeros(K, dtype=np.intp)
+    ic = np.zeros(K, dtype=np.intp)
+    n_after = np.zeros(K, dtype=np.intp)
+    for r, pl, E, cum in table.groups:
+        if E.shape[1] == 1:
+            ic[r] = E[pl, 0]
+            continue
+        threshold = np.log1p(u[r] * table.pair_em1[table.row_pair[r]])
+        kernels.first_members(r, pl, cum, threshold, E, table.pair_size[table.row_pair[r]], c, ic, n_after)
+    total = int(n_after.sum())
+    if total > K * N // 8:
+        L = lik[0] if lik.shape[0] == 1 else lik[table.which]
+        after = np.arange(N)[None, :] > ic[:, None]
+        out = unique[table.rows] & ((rng.random((K, N)) < L) & after | (np.arange(N)[None, :] == ic[:, None]))
+        return out if dense else np.divmod(np.flatnonzero(out), N)
+    U = rng.random(total)
+    first_u = np.cumsum(n_after) - n_after
+    picked = np.empty(K + total, dtype=np.intp)
+    picked[:K] = np.arange(0, K * N, N) + ic
+    pos = K
+    lik_flat = np.ascontiguousarray(lik).reshape(-1)
+    shared = lik.shape[0] == 1
+    for r, pl, E, cum in table.groups:
+        if E.shape[1] == 1:
+            continue
+        base = np.zeros(r.size, dtype=np.intp) if shared else table.pair_f[table.row_pair[r]] * N
+        pos = kernels.later_members(r, pl, E, c, n_after, first_u, U, lik_flat, base, N, picked, pos)
+    picked = picked[:pos]
+    if not dense:
+        return np.divmod(picked, N)
+    out = np.zeros((K, N), dtype=bool)
+    out.reshape(-1)[picked] = True
+    return out
+
+
+def _draw_compatible_numpy(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator, *,
+                           dense: bool = True) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     K, N = table.row_pair.size, unique.shape[1]
     u = rng.random(K)
     c = np.zeros(K, dtype=np.intp)

@@ -79,7 +79,7 @@ def run(quick: bool = False) -> list[dict]:
                      mc, 1000, "closed form (GBT belief)", closed,
                      note=("one run of 5 of the 50 actions, extrapolated to 50 (quick)" if quick else "all 50 actions") +
                           "; per action the 100 importance-sampling posteriors are one vectorised call "
-                          "(ebf.recognition.importance_sampling_posteriors); cumulative sums once per (feature, distinct "
+                          "(ebf.recognition.importance_sampling_posteriors), its row loops compiled (ebf.sample_kernels); cumulative sums once per (feature, distinct "
                           "sample) pair, per-row work proportional to the samples' sizes (not |Θ|), BetP summed over the "
                           "(row, element) pairs of the compatible samples without a dense array"))
 
