@@ -120,7 +120,7 @@ def run(quick: bool = False) -> list[dict]:
                          f"{np.median(t_numpy):.1f} ms; load average {load0:.1f}-{load1:.1f} on 2 cores; "
                          f"temporaries of one step {peak / 2**20:.1f} MiB (tracemalloc peak); "
                          f"maps' tile pool {s.store.pool.nbytes / 2**20:.0f} MiB",
-                         baseline=float(t_numpy.min()), ratio=float(t_numpy.min() / best)))
+                         baseline="numpy backend, same steps", ratio=float(t_numpy.min() / best)))
     full_rules = ["conjunctive"] if quick else RULES
     sha = {}
     for rule in full_rules:
