@@ -685,6 +685,25 @@ def draw_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng
     return _draw_compatible(table, unique, lik, rng, dense=dense)
 
 
+def _draw_later_dense(table: MemberTable, unique: np.ndarray, lik: np.ndarray, ic: np.ndarray,
+                      rng: np.random.Generator, dense: bool) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """The members after c of dense samples: one uniform per (row, element), all at once (Eq. 3.37)."""
+    K, N = ic.size, unique.shape[1]
+    L = lik[0] if lik.shape[0] == 1 else lik[table.which]
+    after = np.arange(N)[None, :] > ic[:, None]
+    out = unique[table.rows] & ((rng.random((K, N)) < L) & after | (np.arange(N)[None, :] == ic[:, None]))
+    return out if dense else np.divmod(np.flatnonzero(out), N)
+
+
+def _picked_output(picked: np.ndarray, K: int, N: int, dense: bool) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """Flat indices k·N + x of the drawn entries as (rows, elements), or as a dense (K, N) bool array."""
+    if not dense:
+        return np.divmod(picked, N)
+    out = np.zeros((K, N), dtype=bool)
+    out.reshape(-1)[picked] = True  # flat indices: much faster than 2-d fancy indexing
+    return out
+
+
 def _draw_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator, *,
                      dense: bool = True) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """The draw of :func:`draw_compatible`, its row loops compiled (:mod:`ebf.sample_kernels`).
@@ -706,11 +725,8 @@ def _draw_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rn
         threshold = np.log1p(u[r] * table.pair_em1[table.row_pair[r]])
         kernels.first_members(r, pl, cum, threshold, E, table.pair_size[table.row_pair[r]], c, ic, n_after)
     total = int(n_after.sum())
-    if total > K * N // 8:
-        L = lik[0] if lik.shape[0] == 1 else lik[table.which]
-        after = np.arange(N)[None, :] > ic[:, None]
-        out = unique[table.rows] & ((rng.random((K, N)) < L) & after | (np.arange(N)[None, :] == ic[:, None]))
-        return out if dense else np.divmod(np.flatnonzero(out), N)
+    if total > K * N // 8:  # dense samples: one uniform per (row, element) is cheaper than gathering
+        return _draw_later_dense(table, unique, lik, ic, rng, dense)
     U = rng.random(total)
     first_u = np.cumsum(n_after) - n_after
     picked = np.empty(K + total, dtype=np.intp)
@@ -723,12 +739,7 @@ def _draw_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rn
             continue
         base = np.zeros(r.size, dtype=np.intp) if shared else table.pair_f[table.row_pair[r]] * N
         pos = kernels.later_members(r, pl, E, c, n_after, first_u, U, lik_flat, base, N, picked, pos)
-    picked = picked[:pos]
-    if not dense:
-        return np.divmod(picked, N)
-    out = np.zeros((K, N), dtype=bool)
-    out.reshape(-1)[picked] = True
-    return out
+    return _picked_output(picked[:pos], K, N, dense)
 
 
 def _draw_compatible_numpy(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator, *,
@@ -753,10 +764,7 @@ def _draw_compatible_numpy(table: MemberTable, unique: np.ndarray, lik: np.ndarr
     # members after c enter independently with probability l (Eq. 3.37)
     total = int(n_after.sum())
     if total > K * N // 8:  # dense samples: one uniform per (row, element) is cheaper than gathering
-        L = lik[0] if lik.shape[0] == 1 else lik[table.which]
-        after = np.arange(N)[None, :] > ic[:, None]
-        out = unique[table.rows] & ((rng.random((K, N)) < L) & after | (np.arange(N)[None, :] == ic[:, None]))
-        return out if dense else np.divmod(np.flatnonzero(out), N)
+        return _draw_later_dense(table, unique, lik, ic, rng, dense)
     U = rng.random(total)
     first_u = np.cumsum(n_after) - n_after  # row k's members after c use U[first_u[k]], U[first_u[k] + 1], ...
     picked = [np.arange(0, K * N, N) + ic]  # flat indices k·|Θ| + x of the true entries
@@ -775,12 +783,7 @@ def _draw_compatible_numpy(table: MemberTable, unique: np.ndarray, lik: np.ndarr
         lk = el if shared else np.repeat(table.pair_f[table.row_pair[r]] * N, na) + el
         keep = U[np.repeat(first_u[r] - run0, na) + t] < np.take(lik, lk)
         picked.append((np.repeat(r * N, na) + el)[keep])
-    picked = np.concatenate(picked)
-    if not dense:
-        return np.divmod(picked, N)
-    out = np.zeros((K, N), dtype=bool)
-    out.reshape(-1)[picked] = True  # flat indices: much faster than 2-d fancy indexing
-    return out
+    return _picked_output(np.concatenate(picked), K, N, dense)
 
 
 def _checked_compatible(table: MemberTable, unique: np.ndarray, lik: np.ndarray, rng: np.random.Generator) -> np.ndarray:

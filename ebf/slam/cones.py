@@ -201,7 +201,7 @@ class CandidateTable(NamedTuple):
 
 
 def candidate_table(resolution: float, z_max: float, half_angle: float) -> CandidateTable:
-    """The table of candidate cells that :func:`cone_geometry` and the compiled SLAM step test per cone.
+    """The table of candidate cells that :func:`cone_geometry` and the compiled SLAM step test per cone (Sect. 4.4.2).
 
     Parameters
     ----------

@@ -285,7 +285,7 @@ class TiledMaps:
         self.ref[0] = 1 << 40          # the scratch tile is never free
 
     def grow(self, n: int) -> None:
-        """Make room for at least ``n`` more free tiles in the pool (it at least doubles)."""
+        """Make sure at least ``n`` tiles of the pool are free (if it must grow, it at least doubles)."""
         free = int(np.sum(self.ref == 0))
         if free >= n:
             return
@@ -297,16 +297,8 @@ class TiledMaps:
         self.ref = np.concatenate((self.ref, np.zeros(size - old, dtype=self.ref.dtype)))
 
     def _allocate(self, n: int) -> np.ndarray:
-        free = np.flatnonzero(self.ref == 0)
-        if len(free) < n:
-            old = len(self.pool)
-            size = max(2 * old, old + n - len(free))
-            pool = np.empty((size,) + self.pool.shape[1:])
-            pool[:old] = self.pool
-            self.pool = pool
-            self.ref = np.concatenate((self.ref, np.zeros(size - old, dtype=self.ref.dtype)))
-            free = np.concatenate((free, np.arange(old, size)))
-        return free[:n]
+        self.grow(n)
+        return np.flatnonzero(self.ref == 0)[:n]
 
     def entries(self, cells, valid, maps=None) -> np.ndarray:
         """Table entries k·n_tiles + tile of the cone cells ``cells`` (n, ...) of maps ``maps`` (n,)
@@ -557,6 +549,11 @@ class EvidentialFastSLAM:
         self.timings["resample"] += t4 - t3
         return np.exp(log_w)
 
+    def _cone_ranges(self, z) -> np.ndarray:
+        """Where each beam's cone ends: z_max for no echo, else ``TAIL_SIGMAS`` σ_z behind the reading."""
+        sonar = self.sonar
+        return np.where(z >= sonar.z_max, sonar.z_max, z + TAIL_SIGMAS * sonar.sigma_z)
+
     def _weigh_and_update(self, z) -> np.ndarray:
         """Weights (4.41)–(4.49) of all particles from their maps, then the map update (4.19).
 
@@ -569,7 +566,7 @@ class EvidentialFastSLAM:
         """
         sonar, store, tm = self.sonar, self.store, self.timings
         K, B = self.K, len(self.mounts)
-        until = np.where(z >= sonar.z_max, sonar.z_max, z + TAIL_SIGMAS * sonar.sigma_z)
+        until = self._cone_ranges(z)
         # cones sorted by their range, then cut into groups of about chunk_cells candidate cells
         by_range = np.argsort(np.tile(until, K), kind="stable")
         beam = by_range % B
@@ -633,7 +630,7 @@ class EvidentialFastSLAM:
         if np.abs(cells).max() > 2 ** 30:
             raise ShapeError("a pose lies more than 2^30 cells away from the grid; check the poses' units")
         table = candidate_table(res, float(sonar.z_max), float(sonar.half_angle))
-        until = np.where(z >= sonar.z_max, sonar.z_max, z + TAIL_SIGMAS * sonar.sigma_z)
+        until = self._cone_ranges(z)
         H, W = grid.shape
         T = store.tile
         reach = int(np.ceil((sonar.z_max + res / np.sqrt(2.0)) / res)) + 1

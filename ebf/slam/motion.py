@@ -122,6 +122,14 @@ def _g(pose: np.ndarray, control: np.ndarray, dt: float) -> np.ndarray:
                                         heading), axis=-1)
 
 
+def _control_sequence(controls) -> np.ndarray:
+    """A finite (T, 2) array of controls, one (v, ω) per time step."""
+    u = as_finite_array(controls, "controls")
+    if u.ndim != 2 or u.shape[1] != 2:
+        raise ShapeError(f"controls must have shape (T, 2), one (v, ω) per time step; got shape {u.shape}")
+    return u
+
+
 def _finite(out: np.ndarray, what: str) -> np.ndarray:
     if not np.all(np.isfinite(out)):
         raise ShapeError(f"{what} is not finite: the poses, controls or noise are beyond floating-point range "
@@ -238,9 +246,7 @@ def sample_motion_sequence(poses: ArrayLike, controls: ArrayLike, dt: float, mod
     check_rng(rng)
     model = _check_model(model)
     pose, dt = _poses(poses, "poses"), _check_dt(dt)
-    u = as_finite_array(controls, "controls")
-    if u.ndim != 2 or u.shape[1] != 2:
-        raise ShapeError(f"controls must have shape (T, 2), one (v, ω) per period; got shape {u.shape}")
+    u = _control_sequence(controls)
     scale = np.sqrt(np.array([model.sigma_x ** 2, model.sigma_y ** 2, model.sigma_phi ** 2]) * float(dt))
     eps = rng.standard_normal((len(u),) + pose.shape) if len(u) else ()
     pose = np.array(pose, dtype=float)
@@ -298,9 +304,7 @@ def sample_paths(start: ArrayLike, controls: ArrayLike, dt: float, model: Motion
     start = as_finite_array(start, "start")
     if start.shape != (3,):
         raise ShapeError(f"start must be one pose (x, y, φ), got shape {start.shape}")
-    u = as_finite_array(controls, "controls")
-    if u.ndim != 2 or u.shape[1] != 2:
-        raise ShapeError(f"controls must have shape (T, 2), one (v, ω) per time step; got shape {u.shape}")
+    u = _control_sequence(controls)
     scale = np.sqrt(np.diag(model.covariance(dt)))
     eps = rng.standard_normal((u.shape[0], n, 3)) * scale
     turn = np.cumsum(u[:, 1] * dt)[:, None]                       # Σ_{i≤t} ω_i Δt
